@@ -2,8 +2,9 @@
 
 Usage: ``python bench/bench_circle.py [--sizes 1e3,1e4,1e5,1e6] [--repeat 5]``
 
-The baseline is one numpy pass computing every radius from a fixed centre,
-``np.sqrt((x - a)**2 + (y - b)**2)`` on the columns of the (n, 2) input.  Each method is
+The baseline is the one every ``bench/`` script shares (``bench/_baseline.py``): one numpy
+pass computing every radius from a fixed centre, ``np.sqrt((x - a)**2 + (y - b)**2)`` on
+the columns of the (n, 2) input.  Each method is
 timed end to end on the same array (validation, solve, certificate, and for the certified
 references the independent verification), taking the minimum over ``--repeat`` runs for
 both the method and the baseline, so the ratio is robust to a noisy shared machine.  Peak
@@ -20,6 +21,7 @@ import tracemalloc
 import numpy as np
 
 import reference
+from _baseline import baseline_seconds
 
 
 def data(n, arc_deg, seed=0):
@@ -65,8 +67,7 @@ def main(argv=None):
         for arc in (360, 90):
             P = data(n, arc)
             a, b = 250.0, -40.0
-            tb, _ = best_time(lambda: np.sqrt((P[:, 0] - a) ** 2 + (P[:, 1] - b) ** 2),
-                              args.repeat * 3)
+            tb = baseline_seconds(P, args.repeat * 3, centre=(a, b))
             cells = []
             for name, fn in methods:
                 if name == "MIC" and (arc != 360 or n > args.mic_max):

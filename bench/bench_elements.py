@@ -2,8 +2,9 @@
 
 Usage: ``python bench/bench_elements.py [--sizes 1e3,1e5,1e6] [--repeat 3] [--only sphere]``
 
-The baseline is one numpy pass over the (n, 3) input computing every distance from a fixed
-point, ``np.sqrt(((P - c) ** 2).sum(axis=1))`` written column by column.  Each method is timed
+The baseline is the one every ``bench/`` script shares (``bench/_baseline.py``): one numpy
+pass over the columns of the (n, 3) input, the heights ``x*n0 + y*n1 + z*n2`` along a fixed
+normal.  Each method is timed
 end to end on the same array (validation, solve and, for the associations with a
 certificate, the independent verification), the minimum over ``--repeat`` runs for both the
 method and the baseline, so the ratio is robust to a noisy shared machine.  Accuracy is
@@ -22,6 +23,7 @@ import time
 import numpy as np
 
 import reference
+from _baseline import baseline_seconds
 
 _METHODS = {
     "sphere": ("least_squares_sphere", "minimum_zone_sphere", "minimum_circumscribed_sphere",
@@ -79,9 +81,7 @@ def main(argv=None):
     for element in args.only or list(_METHODS):
         for n in sizes:
             P = data(element, n)
-            c = P[0]
-            tb, _ = best_time(lambda: np.sqrt((P[:, 0] - c[0]) ** 2 + (P[:, 1] - c[1]) ** 2
-                                              + (P[:, 2] - c[2]) ** 2), 5 * args.repeat)
+            tb = baseline_seconds(P, 5 * args.repeat)
             cells = []
             for label, name in zip(("LS", "MZ", "MC", "MI"), _METHODS[element]):
                 fn = getattr(reference, name, None)

@@ -1,8 +1,9 @@
 """Benchmark: certified straightness (2-D lines) and flatness (3-D planes), n = 1e3 .. 1e6.
 
 Speed and accuracy, seeded.  Every time is the best of ``--repeat`` runs and is printed
-with its ratio to the baseline measured in the same run: ONE numpy pass over the data,
-the signed distances to a fixed line/plane, ``(pts - p0) @ normal``.
+with its ratio to the baseline measured in the same run, the one every ``bench/`` script
+shares (``bench/_baseline.py``): ONE numpy pass over the columns, the radii
+``np.sqrt((x - a)**2 + (y - b)**2)`` for 2-D data, ``x*n0 + y*n1 + z*n2`` for 3-D.
 
 Timed per size:
     MZ        minimum_zone_line / minimum_zone_plane (solve + exact certificate, including
@@ -13,8 +14,9 @@ Timed per size:
 Accuracy tracked: the MZ width against the LS width (MZ <= LS), the verifier's arithmetic
 counts, and the exchange rounds / subset size.
 
-Targets at 1e6 (docs/lines_planes.md, "Tests and benchmark"): certified straightness within
-10x the pass, flatness within 20x.
+Targets at 1e6 on this baseline (issue 14): LS line and plane <= 5x, certified straightness
+and flatness MZ <= 5x (docs/lines_planes.md, "Tests and benchmark", had 10x / 20x on the
+older ``(pts - p0) @ normal`` pass, about 5x slower than this one).
 
 Run:  python bench/bench_line_plane.py [--sizes 1000 10000 100000 1000000] [--repeat 3]
 """
@@ -27,6 +29,7 @@ import time
 import numpy as np
 
 import reference
+from _baseline import baseline_seconds
 
 
 def _best(f, repeat):
@@ -65,9 +68,7 @@ def run(sizes, repeat, seed=0):
              "z")):
         for n in sizes:
             pts = gen(n, rng)
-            p0 = pts[0].copy()
-            nrm = np.ones(pts.shape[1]) / np.sqrt(pts.shape[1])
-            t_pass, _ = _best(lambda: (pts - p0) @ nrm, max(repeat, 5))
+            t_pass = baseline_seconds(pts, max(repeat, 5) * 3)
             t_mz, res = _best(lambda: mz(pts), repeat)
             t_ver, ver = _best(lambda: reference.verify(res.certificate, pts), repeat)
             t_ax, res_ax = _best(lambda: mz(pts, direction=axis), repeat)
