@@ -12,6 +12,16 @@ Geometry (drill frame: origin at the margin centre, ``u`` along the cutting edge
   the edge and to the margin ellipse.  In the truth they are labelled A and C as the
   measurement labels them (A has the smaller x, then y); ``edge`` says which is which.
 
+Known defects (each with its truth in :func:`drill_truth`):
+
+* **eccentric margin**: ``eccentricity = (du, dv)`` puts the margin centre at
+  ``axis + du u + dv v``; the cutting edges stay point-symmetric about the drill axis
+  (``v = +-offset`` about the axis), so the margin centre is ``dv`` off their symmetry line;
+* **unequal lips**: ``chisel_2`` moves the inner end of edge 2 (default ``chisel``), so the
+  two lips differ in length;
+* **chips and burrs** (:class:`Notch`): semi-elliptic notches of given depth and length cut
+  into the face (``chip``) or added to it (``burr``) on a cutting edge or on the margin.
+
 The face is bright, flutes and background dark; the picture is area-sampled (16 x 16 per
 pixel on pixels near the outline), blurred by a Gaussian PSF, multiplied by a smooth
 illumination field, given Gaussian noise and quantised to 8 bits.  Pixel ``(row i, col
@@ -30,10 +40,10 @@ import scipy.optimize
 
 from reference import InvalidInputError
 
-from ..ellipse import ellipse_distance, intersect_ellipse_line
+from ..ellipse import ellipse_distance, ellipse_polar_radius, intersect_ellipse_line
 
 __all__ = ["DrillGeometry", "RenderedDrill", "render_drill", "drill_truth", "MAX_IMAGE_PIXELS",
-           "IMAGE_FORMATS"]
+           "IMAGE_FORMATS", "Notch"]
 
 #: Largest image, in pixels (width x height), that is rendered or read: 25 megapixels
 #: (a 5000 x 5000 image; rendering or measuring one takes about 3 GB of memory).
@@ -47,6 +57,62 @@ MAX_BLUR = 20.0
 
 #: Largest magnitude of a length or coordinate of the geometry, pixels.
 MAX_LENGTH = 1e6
+
+
+#: Where a :class:`Notch` can be, and what it can be.
+NOTCH_PLACES = ("edge1", "edge2", "margin")
+NOTCH_KINDS = ("burr", "chip")
+
+
+@dataclass(frozen=True)
+class Notch:
+    """A chip (material missing) or burr (material added) of known size on the outline.
+
+    The notch is a half ellipse: at the coordinate ``x`` along the outline, measured from
+    the notch's middle in units of half its ``length``, its depth across the outline is
+    ``depth * sqrt(1 - x^2)`` (``|x| < 1``); so its largest depth is ``depth``, its
+    length along the outline ``length`` and its area ``pi length depth / 4``.
+
+    Attributes
+    ----------
+    where : {"edge1", "edge2", "margin"}
+        Cutting edge 1 (``v = +offset`` about the axis), cutting edge 2, or the margin.
+    at : float
+        On an edge: distance of the notch's middle from the edge's sharp corner (where the
+        edge line meets the margin ellipse), pixels, towards the drill's centre.  On the
+        margin: polar angle of the middle seen from the margin centre, degrees (image
+        coordinates, ``atan2(y - cy, x - cx)``).
+    length : float
+        Length along the outline, pixels (on the margin: the arc ``R(phi) * angle``).
+    depth : float
+        Largest depth, pixels: across the edge, or the orthogonal distance from the margin
+        ellipse.
+    kind : {"chip", "burr"}
+        ``chip`` cuts into the face, ``burr`` adds to it.
+
+    Examples
+    --------
+    >>> import math
+    >>> n = Notch("edge1", at=40.0, length=20.0, depth=1.0)
+    >>> n.kind, round(n.area, 6) == round(math.pi * 20 * 1 / 4, 6)
+    ('chip', True)
+    """
+
+    where: str
+    at: float
+    length: float
+    depth: float
+    kind: str = "chip"
+
+    @property
+    def area(self) -> float:
+        """``pi length depth / 4``, the area of the half ellipse (pixels squared)."""
+        return math.pi * self.length * self.depth / 4.0
+
+    def profile(self, x):
+        """Depth ``depth sqrt(1 - x^2)`` at the normalised coordinate ``x`` (0 outside)."""
+        x = np.asarray(x, dtype=float)
+        return np.where(np.abs(x) < 1.0, self.depth * np.sqrt(np.clip(1.0 - x * x, 0, None)), 0.0)
 
 
 @dataclass(frozen=True)
@@ -79,6 +145,14 @@ class DrillGeometry:
         Grey levels of flutes/background and of the face.
     seed : int
         Seed of the noise.
+    eccentricity : pair of float
+        ``(du, dv)``: the margin centre is ``center``, the drill axis (the cutting edges'
+        centre of symmetry) is ``center - du u - dv v``.  Only ``dv`` is seen by the
+        cutting edges (they are parallel to ``u``).
+    chisel_2 : float or None
+        ``chisel`` of edge 2 (unequal lips); ``None``: the same as edge 1.
+    notches : tuple of Notch
+        Chips and burrs (dicts with the fields of :class:`Notch` are accepted).
 
     Examples
     --------
@@ -112,6 +186,25 @@ class DrillGeometry:
     light: float = 0.3
     levels: tuple = (40.0, 200.0)
     seed: int = 0
+    eccentricity: tuple = (0.0, 0.0)
+    chisel_2: float | None = None
+    notches: tuple = ()
+
+    def __post_init__(self):
+        ns = self.notches
+        if isinstance(ns, (Notch, dict)):
+            ns = (ns,)
+        try:
+            ns = tuple(Notch(**n) if isinstance(n, dict) else n for n in ns)
+        except TypeError as exc:
+            raise InvalidInputError(f"notches must be Notch objects or dicts of their "
+                                    f"fields; {exc}") from None
+        object.__setattr__(self, "notches", ns)
+
+    @property
+    def chisels(self) -> tuple:
+        """``(chisel, chisel_2)`` with the default of ``chisel_2`` filled in."""
+        return (self.chisel, self.chisel if self.chisel_2 is None else self.chisel_2)
 
     def validate(self):
         """Raise :class:`reference.InvalidInputError` for parameters that do not make a
@@ -137,8 +230,11 @@ class DrillGeometry:
         reference._errors.InvalidInputError: width x height must be at most 25000000 pixels; got 20000 x 20000
         """
         for name in ("center", "semi_axes", "angle", "edge_angle", "offset", "chisel", "kappa",
-                     "corner_radii", "blur", "noise", "light", "levels"):
+                     "corner_radii", "blur", "noise", "light", "levels", "eccentricity",
+                     "chisel_2"):
             value = getattr(self, name)
+            if name == "chisel_2" and value is None:
+                continue
             values = value if isinstance(value, (tuple, list)) else (value,)
             try:
                 ok = all(math.isfinite(v) for v in values)
@@ -154,8 +250,11 @@ class DrillGeometry:
         if w * h > MAX_IMAGE_PIXELS:
             raise InvalidInputError(f"width x height must be at most {MAX_IMAGE_PIXELS} "
                                     f"pixels; got {w} x {h}")
-        for name in ("center", "semi_axes", "offset", "chisel", "corner_radii"):
+        for name in ("center", "semi_axes", "offset", "chisel", "corner_radii", "eccentricity",
+                     "chisel_2"):
             value = getattr(self, name)
+            if value is None:
+                continue
             values = value if isinstance(value, (tuple, list)) else (value,)
             if max(abs(v) for v in values) > MAX_LENGTH:
                 raise InvalidInputError(f"{name} must be at most {MAX_LENGTH:g} pixels in "
@@ -174,6 +273,14 @@ class DrillGeometry:
             raise InvalidInputError(f"noise must be >= 0; got {self.noise}")
         if not (0 <= self.light < 1):
             raise InvalidInputError(f"light must be in [0, 1); got {self.light}")
+        if len(self.eccentricity) != 2 or max(map(abs, self.eccentricity)) > 0.2 * min(a, b):
+            raise InvalidInputError(f"eccentricity must be a pair (du, dv) of at most 0.2 b "
+                                    f"in magnitude; got {self.eccentricity!r}")
+        if abs(self.eccentricity[1]) >= self.offset:
+            raise InvalidInputError(f"eccentricity: |dv| must be less than offset; got "
+                                    f"{self.eccentricity!r}")
+        for k, n in enumerate(self.notches):
+            _validate_notch(self, k, n)
 
 
 def _frame(g: DrillGeometry):
@@ -183,17 +290,33 @@ def _frame(g: DrillGeometry):
     return c, d, n
 
 
-def _fillet(g: DrillGeometry, r: float):
-    """Fillet of corner A (edge 1) with radius r: centre, tangent points, A."""
+def _axis(g: DrillGeometry):
+    """The drill axis: the centre of symmetry of the cutting edges."""
     c, d, n = _frame(g)
-    # A: edge 1 (v = offset) meets the ellipse at u < 0
-    p0 = c + g.offset * n
+    du, dv = g.eccentricity
+    return c - du * d - dv * n
+
+
+def _lip_frame(g: DrillGeometry, edge: int):
+    """``(axis, d_i, n_i)`` of cutting edge ``edge`` (1 or 2): the edge is
+    ``n_i . (p - axis) = offset``, the face on the side ``n_i . (p - axis) < offset``."""
+    _, d, n = _frame(g)
+    s = 1.0 if edge == 1 else -1.0
+    return _axis(g), s * d, s * n
+
+
+def _fillet(g: DrillGeometry, r: float, edge: int = 1):
+    """Fillet of the outer corner of cutting edge ``edge`` with radius r: centre, tangent
+    points (edge, margin) and the sharp corner."""
+    a, d, n = _lip_frame(g, edge)
+    # the sharp corner: the edge line meets the ellipse at u < 0
+    p0 = a + g.offset * n
     pts = intersect_ellipse_line(g.center, g.semi_axes, g.angle, p0, d)
     A = pts[0]   # sorted by s along d: the first is u < 0
     if r == 0:
         return None, A, A, A
     # fillet centre on the line v = offset - r with orthogonal distance -r to the ellipse
-    q0 = c + (g.offset - r) * n
+    q0 = a + (g.offset - r) * n
     qi = intersect_ellipse_line(g.center, g.semi_axes, g.angle, q0, d)[0]
 
     def f(s):
@@ -213,9 +336,9 @@ def _fillet(g: DrillGeometry, r: float):
     return fc, Tl, Tm, A
 
 
-def _inside(g: DrillGeometry, x, y, fil_A, fil_C):
+def _inside(g: DrillGeometry, x, y, fil_A, fil_C, notches: bool = True):
     """Boolean face indicator at image coordinates (x, y) (arrays)."""
-    c, d, n = _frame(g)
+    c, _, _ = _frame(g)
     a, b = g.semi_axes
     ca, sa = math.cos(g.angle), math.sin(g.angle)
     dx, dy = x - c[0], y - c[1]
@@ -223,11 +346,12 @@ def _inside(g: DrillGeometry, x, y, fil_A, fil_C):
     ew = (-sa * dx + ca * dy) / b
     inside = eu * eu + ew * ew <= 1.0
     R = min(a, b)
-    for sign, fil in ((1.0, fil_A), (-1.0, fil_C)):
-        px, py = sign * dx, sign * dy          # point reflection for edge 2
+    for edge, fil, chisel in ((1, fil_A, g.chisels[0]), (2, fil_C, g.chisels[1])):
+        ax, d, n = _lip_frame(g, edge)
+        px, py = x - ax[0], y - ax[1]
         u = px * d[0] + py * d[1]
         v = px * n[0] + py * n[1]
-        flute = (v > g.offset) & (u < g.chisel + g.kappa * (v - g.offset) ** 2 / R)
+        flute = (v > g.offset) & (u < chisel + g.kappa * (v - g.offset) ** 2 / R)
         inside &= ~flute
         fc, Tl, Tm, A = fil
         if fc is not None:
@@ -236,14 +360,117 @@ def _inside(g: DrillGeometry, x, y, fil_A, fil_C):
             e1 = (Tl - fc) / rr
             e2 = (Tm - fc) / np.linalg.norm(Tm - fc)
             M = np.linalg.inv(np.column_stack([e1, e2]))
-            # fillet geometry is in the frame of edge 1: map the reflected point back
-            qx = c[0] + px - fc[0]
-            qy = c[1] + py - fc[1]
+            qx = x - fc[0]
+            qy = y - fc[1]
             al = M[0, 0] * qx + M[0, 1] * qy
             be = M[1, 0] * qx + M[1, 1] * qy
             corner = (al >= 0) & (be >= 0) & (qx * qx + qy * qy > rr * rr)
             inside &= ~corner
+    if notches:
+        for nt in g.notches:
+            region = _notch_region(g, nt, x, y)
+            if nt.kind == "chip":
+                inside &= ~region
+            else:
+                inside |= region
     return inside
+
+
+def _lip_corner_u(g: DrillGeometry, edge: int) -> float:
+    """``u`` (from the axis) of the sharp corner of cutting edge ``edge``."""
+    ax, d, _ = _lip_frame(g, edge)
+    A = _fillet(g, 0.0, edge)[3]
+    return float(d @ (A - ax))
+
+
+def _notch_region(g: DrillGeometry, nt: Notch, x, y):
+    """Where a notch is: between the nominal outline and its half-ellipse profile."""
+    if nt.where != "margin":
+        edge = 1 if nt.where == "edge1" else 2
+        ax, d, n = _lip_frame(g, edge)
+        px, py = x - ax[0], y - ax[1]
+        u = px * d[0] + py * d[1]
+        v = px * n[0] + py * n[1] - g.offset          # > 0 in the flute
+        h = nt.profile((u - (_lip_corner_u(g, edge) + nt.at)) / (0.5 * nt.length))
+        if nt.kind == "chip":
+            return (v <= 0) & (v > -h)
+        return (v > 0) & (v < h)
+    c = np.asarray(g.center, dtype=float)
+    phi0 = math.radians(nt.at)
+    R0 = float(ellipse_polar_radius(g.center, g.semi_axes, g.angle, phi0))
+    hw = 0.5 * nt.length / R0
+    dphi = np.angle(np.exp(1j * (np.arctan2(y - c[1], x - c[0]) - phi0)))
+    rad = np.hypot(x - c[0], y - c[1])
+    out = np.zeros(np.shape(x), dtype=bool)
+    near = (np.abs(dphi) < hw) & (np.abs(rad - R0) < nt.depth + 0.05 * R0 + 2.0)
+    if not near.any():
+        return out
+    pts = np.column_stack([np.asarray(x)[near], np.asarray(y)[near]])
+    e = ellipse_distance(pts, g.center, g.semi_axes, g.angle)      # outside > 0
+    h = nt.profile(dphi[near] / hw)
+    out[near] = ((e <= 0) & (e > -h)) if nt.kind == "chip" else ((e > 0) & (e < h))
+    return out
+
+
+def _validate_notch(g: DrillGeometry, k: int, nt) -> None:
+    """A notch must be of a known kind and place, finite, and lie on that part of the
+    outline clear of the corners' rounding and of the other defects' places."""
+    name = f"notches[{k}]"
+    if not isinstance(nt, Notch):
+        raise InvalidInputError(f"{name} must be a Notch; got {type(nt).__name__}")
+    if nt.where not in NOTCH_PLACES:
+        raise InvalidInputError(f"{name}: where must be one of {', '.join(NOTCH_PLACES)}; "
+                                f"got {nt.where!r}")
+    if nt.kind not in NOTCH_KINDS:
+        raise InvalidInputError(f"{name}: kind must be one of {', '.join(NOTCH_KINDS)}; "
+                                f"got {nt.kind!r}")
+    try:
+        ok = all(math.isfinite(v) for v in (nt.at, nt.length, nt.depth))
+    except TypeError:
+        ok = False
+    if not ok:
+        raise InvalidInputError(f"{name}: at, length and depth must be finite numbers; got "
+                                f"{nt.at!r}, {nt.length!r}, {nt.depth!r}")
+    R = min(g.semi_axes)
+    if not (0 < nt.depth <= 0.1 * R and 0 < nt.length <= 0.5 * R):
+        raise InvalidInputError(f"{name}: depth must be in (0, 0.1 b] and length in (0, 0.5 b]; "
+                                f"got depth {nt.depth}, length {nt.length}")
+    if nt.where == "margin":
+        if not nt.depth < 0.5 * g.offset:
+            raise InvalidInputError(f"{name}: depth must be less than offset / 2")
+        # the whole arc, a guard beyond its ends and the notch's depth must be face
+        c = np.asarray(g.center, dtype=float)
+        R0 = float(ellipse_polar_radius(g.center, g.semi_axes, g.angle, math.radians(nt.at)))
+        hw = 0.5 * nt.length / R0 + 4.0 / R0
+        phi = math.radians(nt.at) + np.linspace(-hw, hw, 64)
+        rad = ellipse_polar_radius(g.center, g.semi_axes, g.angle, phi)
+        fils = (_fillet(g, g.corner_radii[0], 1), _fillet(g, g.corner_radii[1], 2))
+        for inward in (0.5, nt.depth + 2.0):
+            x = c[0] + (rad - inward) * np.cos(phi)
+            y = c[1] + (rad - inward) * np.sin(phi)
+            if not _inside(g, x, y, *fils, notches=False).all():
+                raise InvalidInputError(f"{name}: the margin notch at {nt.at:g} degrees must "
+                                        "lie on the visible margin, clear of the flutes and "
+                                        "the rounded corners")
+        return
+    edge = 1 if nt.where == "edge1" else 2
+    span = _lip_span(g, edge)
+    lo, hi = nt.at - 0.5 * nt.length, nt.at + 0.5 * nt.length
+    if not (span[0] <= lo and hi <= span[1]):
+        raise InvalidInputError(f"{name}: the notch [{lo:g}, {hi:g}] px from the corner must lie "
+                                f"on the straight part of edge {edge}, [{span[0]:.6g}, "
+                                f"{span[1]:.6g}] px")
+    if nt.depth >= 0.5 * g.offset:
+        raise InvalidInputError(f"{name}: depth must be less than offset / 2")
+
+
+def _lip_span(g: DrillGeometry, edge: int):
+    """The straight part of cutting edge ``edge``: from the fillet's tangent point to the
+    inner end, as distances from the sharp corner."""
+    ax, d, _ = _lip_frame(g, edge)
+    fc, Tl, Tm, A = _fillet(g, g.corner_radii[edge - 1], edge)
+    uA = float(d @ (A - ax))
+    return (float(d @ (Tl - ax)) - uA, g.chisels[edge - 1] - uA)
 
 
 @dataclass(frozen=True)
@@ -272,6 +499,57 @@ class RenderedDrill:
     geometry: DrillGeometry = field(repr=False)
 
 
+def _defects_truth(g: DrillGeometry) -> dict:
+    """The defects' truth: eccentricity, lips, notches, each edge's straightness."""
+    c, d, n = _frame(g)
+    du, dv = g.eccentricity
+    notches = []
+    for nt in g.notches:
+        sgn = -1.0 if nt.kind == "chip" else 1.0       # across the outline, outward > 0
+        if nt.where == "margin":
+            phi = math.radians(nt.at)
+            # the deepest point: at polar angle phi, |e| = depth from the ellipse
+            R0 = float(ellipse_polar_radius(g.center, g.semi_axes, g.angle, phi))
+            ray = np.array([math.cos(phi), math.sin(phi)])
+            f = lambda t: float(ellipse_distance((c + t * ray)[None, :], g.center,
+                                                 g.semi_axes, g.angle)[0]) - sgn * nt.depth
+            t = scipy.optimize.brentq(f, R0 - 2 * nt.depth - 1, R0 + 2 * nt.depth + 1,
+                                      xtol=1e-12)
+            P = c + t * ray
+        else:
+            edge = 1 if nt.where == "edge1" else 2
+            ax, de, ne = _lip_frame(g, edge)
+            P = ax + (_lip_corner_u(g, edge) + nt.at) * de + (g.offset + sgn * nt.depth) * ne
+        notches.append({"kind": nt.kind, "where": nt.where, "at": float(nt.at),
+                        "length_px": float(nt.length), "depth_px": float(nt.depth),
+                        "area_px2": nt.area, "point": [float(P[0]), float(P[1])]})
+    lips = []
+    for edge in (1, 2):
+        span = _lip_span(g, edge)
+        on = [nt for nt in g.notches if nt.where == f"edge{edge}"]
+        chips = [nt.depth for nt in on if nt.kind == "chip"]
+        burrs = [nt.depth for nt in on if nt.kind == "burr"]
+        if not (chips and burrs):   # one side only: the zone is parallel to the edge
+            st = max(chips + burrs, default=0.0)
+        else:                       # both sides: the minimum zone of the exact profile
+            import reference
+            ts = [np.array([span[0], span[1]])]
+            hs = [np.zeros(2)]
+            for nt in on:
+                x = np.linspace(-1.0, 1.0, 401)
+                ts.append(nt.at + 0.5 * nt.length * x)
+                hs.append((1.0 if nt.kind == "burr" else -1.0) * nt.profile(x))
+            st = float(reference.minimum_zone_line(
+                np.column_stack([np.concatenate(ts), np.concatenate(hs)])).straightness)
+        lips.append({"edge": edge, "length_px": float(span[1]), "straight_from_px": span[0],
+                     "straightness_px": float(st)})
+    return {"eccentricity": {"vector": [float(dv * n[0]), float(dv * n[1])],
+                             "px": float(abs(dv)), "along_edges_px": float(du),
+                             "definition": "offset of the margin centre from the cutting "
+                                           "edges' line of symmetry"},
+            "lips": lips, "notches": notches}
+
+
 def drill_truth(g: DrillGeometry) -> dict:
     """The true geometry of a synthetic drill, with both seeds' corner values.
 
@@ -288,8 +566,12 @@ def drill_truth(g: DrillGeometry) -> dict:
     dict
         Schema ``"tolerance.drill-truth/1"``: ``geometry``, ``center``, ``semi_axes``,
         ``angle``, ``diameter_px`` (``2 max(semi_axes)``), ``edges`` (unit-normal line
-        coefficients), ``corners`` A and C (point, radius, both seeds' values, fillet centre,
-        tangent points, which edge) and the pixel convention.
+        coefficients, normal pointing out of the face), ``corners`` A and C (point, radius,
+        both seeds' values, fillet centre, tangent points, which edge), ``defects``
+        (``eccentricity``: the margin centre's offset from the edges' line of symmetry;
+        ``lips``: each edge's length from its sharp corner and its straightness, the
+        minimum-zone width of its straight part; ``notches``: kind, place, length, depth,
+        area and deepest point of each chip and burr) and the pixel convention.
 
     Examples
     --------
@@ -302,8 +584,8 @@ def drill_truth(g: DrillGeometry) -> dict:
     out = {"schema": "tolerance.drill-truth/1", "geometry": {
         k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(g).items()}}
     corners = {}
-    for label, sign, r in (("A", 1.0, g.corner_radii[0]), ("C", -1.0, g.corner_radii[1])):
-        fc, Tl, Tm, A = _fillet(g, r)
+    for label, edge, r in (("A", 1, g.corner_radii[0]), ("C", 2, g.corner_radii[1])):
+        fc, Tl, Tm, A = _fillet(g, r, edge)
         if fc is None:
             v000 = v001 = 0.0
         else:
@@ -315,9 +597,9 @@ def drill_truth(g: DrillGeometry) -> dict:
             disc = bq * bq - (float(w @ w) - r * r)
             t = -bq + math.sqrt(disc)   # the crossing nearer A (the arc faces A)
             v001 = float(np.linalg.norm(A - c) - t)
-        P = c + sign * (A - c)
+        P = A
         if fc is not None:
-            fc2, Tl2, Tm2 = (c + sign * (fc - c), c + sign * (Tl - c), c + sign * (Tm - c))
+            fc2, Tl2, Tm2 = fc, Tl, Tm
         else:
             fc2 = Tl2 = Tm2 = P
         corners[label] = {"point": [float(P[0]), float(P[1])], "radius": float(r),
@@ -334,13 +616,13 @@ def drill_truth(g: DrillGeometry) -> dict:
         for key, val in corners.items():
             val["edge"] = 1 if key == "A" else 2
     lines = []
-    for sign in (1.0, -1.0):
-        p = c + sign * g.offset * n
-        nn = sign * n
+    for edge in (1, 2):
+        ax, _, nn = _lip_frame(g, edge)
+        p = ax + g.offset * nn
         lines.append([float(nn[0]), float(nn[1]), float(-(nn @ p))])
     out.update({"center": [float(c[0]), float(c[1])], "semi_axes": list(map(float, g.semi_axes)),
                 "angle": float(g.angle), "diameter_px": 2.0 * float(max(g.semi_axes)),
-                "edges": lines, "corners": corners,
+                "edges": lines, "corners": corners, "defects": _defects_truth(g),
                 "pixel_convention": "pixel (row i, col j) covers [j-1/2, j+1/2] x [i-1/2, i+1/2]"})
     return out
 
@@ -371,8 +653,8 @@ def render_drill(geometry: DrillGeometry | None = None, **kwargs) -> RenderedDri
         g = DrillGeometry(**{**asdict(g), **kwargs})
     g.validate()  # before any allocation
     truth = drill_truth(g)
-    fil_A = _fillet(g, g.corner_radii[0])
-    fil_C = _fillet(g, g.corner_radii[1])
+    fil_A = _fillet(g, g.corner_radii[0], 1)
+    fil_C = _fillet(g, g.corner_radii[1], 2)
     H, W = g.height, g.width
     # corner grid: which pixels does the outline cross?
     yy, xx = np.mgrid[-0.5:H:1.0, -0.5:W:1.0]
