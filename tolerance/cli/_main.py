@@ -48,6 +48,7 @@ _SUBCOMMAND_MODULES = (
     "tolerance.cli._plane",
     "tolerance.cli._element",
     "tolerance.cli._conformance",
+    "tolerance.cli._batch",
 )
 
 _EPILOG = """exit codes: 0 success; 2 usage error; 3 invalid input (one line on stderr);
