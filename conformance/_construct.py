@@ -13,7 +13,7 @@ from reference import InvalidInputError
 
 from . import _exactgeom as xg
 
-__all__ = ["construct_mz", "construct_ls"]
+__all__ = ["construct_mz", "construct_ls", "construct_mc"]
 
 _DPS = 40          # mpmath digits of the LS references
 _REF_DIGITS = 25   # significant digits printed for an LS reference
@@ -196,6 +196,72 @@ def _mz_flat(rng, element, family, p):
     ref = {"center": _text(c), "direction": _text(normal if element == "plane" else frame[0]),
            "form": xg.decimal_text(h)}
     return text, ref
+
+
+def construct_mc(rng, element, family, p):
+    """``(text, reference, uncertainty, extra)`` of an exact minimum circumscribed circle or
+    sphere: contacts exactly on the circle (sphere) of radius ``R`` whose directions leave
+    no open half-plane (half-space) empty, so the centre lies in their convex hull and the
+    circle is the smallest holding them (ISO 12181 MCC); the other points strictly inside,
+    in a band of width ``h`` below the circle (checked exactly after rounding).
+
+    Families: ``full`` (3 contacts about 120 degrees apart; sphere: a tetrahedron),
+    ``polygon`` (ties: 3 to 12 contacts of a regular polygon; sphere: an octahedron),
+    ``near-degenerate`` (two antipodal contacts, the rest within 1e-6 to 1e-4 of the size
+    below the circle), and ``form``, ``offset``, ``n-sweep`` with the full contact set.
+    """
+    R, h, dec, n = p["half_size"], p["h"], p["decimals"], p["n"]
+    dim = 2 if element == "circle" else 3
+    c = _center(rng, dim, p)
+    th0 = rng.uniform(0, 2 * math.pi)
+    if element == "circle":
+        if family == "polygon":
+            m = int(min(max(3, n), 12))
+            dirs = [xg.nearest_2d(th0 + 2 * math.pi * k / m) for k in range(m)]
+        elif family == "near-degenerate":
+            u = xg.nearest_2d(th0)
+            dirs = [u, (-u[0], -u[1])]
+        else:
+            dirs = [xg.nearest_2d(th0 + 2 * math.pi * k / 3 + rng.uniform(-0.4, 0.4))
+                    for k in range(3)]
+    else:
+        rot = _random_rotation(rng)
+        if family == "polygon":
+            want = np.vstack([np.eye(3), -np.eye(3)]) @ rot.T
+        elif family == "near-degenerate":
+            want = None
+        else:
+            tet = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]) / math.sqrt(3)
+            want = tet @ rot.T
+        if want is None:
+            w = rot[0]
+            u = xg.unit_3d(math.acos(max(-1.0, min(1.0, w[2]))), math.atan2(w[1], w[0]))
+            dirs = [u, tuple(-x for x in u)]
+        else:
+            dirs = [xg.unit_3d(math.acos(max(-1.0, min(1.0, w[2]))), math.atan2(w[1], w[0]))
+                    for w in want]
+    if len(set(dirs)) != len(dirs):
+        raise InvalidInputError("contact directions coincide after snapping")
+    pts = [tuple(ci + R * ui for ci, ui in zip(c, u)) for u in dirs]
+    hi2 = R * R
+    for _ in range(max(0, n - len(pts))):
+        if element == "circle":
+            t = rng.uniform(0, 2 * math.pi)
+            u = np.array([math.cos(t), math.sin(t)])
+        else:
+            u = _cap_direction(rng, None)
+        s = rng.uniform(0.05, 1.0)
+        for _try in range(6):
+            q = _inside_round(c, (float(R) - s * float(h)) * u, Fraction(-1), hi2, dec)
+            if q is not None:
+                pts.append(q)
+                break
+            s = min(1.0, 2 * s)
+    order = rng.permutation(len(pts))
+    text = [_text(pts[i]) for i in order]
+    ref = {"center": _text(c), "radius": xg.decimal_text(R)}
+    unc = {"center": [0.0] * dim, "radius": 0.0}
+    return text, ref, unc, {"parameters": {"contacts": len(dirs)}}
 
 
 def construct_mz(rng, element, family, p):

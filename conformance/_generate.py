@@ -28,13 +28,13 @@ import numpy as np
 from reference import InvalidInputError, validate_points
 
 from . import _exactgeom as xg
-from ._construct import construct_ls, construct_mz
+from ._construct import construct_ls, construct_mc, construct_mz
 
 __all__ = ["GeneratedCase", "generate", "GEN_ELEMENTS", "CRITERIA", "FAMILIES", "MAX_N",
-           "min_points"]
+           "min_points", "MC_ELEMENTS", "MC_FAMILIES"]
 
 GEN_ELEMENTS = ("circle", "line", "plane", "sphere")
-CRITERIA = ("LS", "MZ")
+CRITERIA = ("LS", "MZ", "MC")
 #: the families, and the elements each applies to
 FAMILIES = {
     "full": GEN_ELEMENTS,
@@ -46,25 +46,33 @@ FAMILIES = {
     "outliers": GEN_ELEMENTS,
     "near-degenerate": GEN_ELEMENTS,
 }
+#: the elements and families of the minimum circumscribed (MC) criterion
+MC_ELEMENTS = ("circle", "sphere")
+MC_FAMILIES = ("full", "n-sweep", "form", "offset", "polygon", "near-degenerate")
 #: most points in one generated case
 MAX_N = 100_000
 #: arcs of the partial-arc family (degrees; a sphere cap's full opening angle)
 ARCS = (180, 90, 30)
 _MIN_N = {("circle", "LS"): 4, ("line", "LS"): 3, ("plane", "LS"): 4, ("sphere", "LS"): 5,
-          ("circle", "MZ"): 4, ("line", "MZ"): 3, ("plane", "MZ"): 4, ("sphere", "MZ"): 5}
+          ("circle", "MZ"): 4, ("line", "MZ"): 3, ("plane", "MZ"): 4, ("sphere", "MZ"): 5,
+          ("circle", "MC"): 3, ("sphere", "MC"): 4}
 _CODES = {name: k for k, name in enumerate(GEN_ELEMENTS + CRITERIA + tuple(FAMILIES))}
 
 
 def min_points(element: str, criterion: str) -> int:
     """Fewest points of a generated case (LS: one more than the feature's parameters; MZ:
-    the contact set).
+    the contact set; MC: a circle's three contacts, a sphere's four).
 
     Examples
     --------
     >>> min_points("circle", "MZ"), min_points("sphere", "LS")
     (4, 5)
     """
-    return _MIN_N[(element, criterion)]
+    try:
+        return _MIN_N[(element, criterion)]
+    except KeyError:
+        raise InvalidInputError(f"no generated {criterion!r} cases of {element!r}; MC applies "
+                                f"to {', '.join(MC_ELEMENTS)}") from None
 
 
 @dataclass(frozen=True)
@@ -128,6 +136,12 @@ def _check(element, criterion, family, count, seed, n):
     if element not in FAMILIES[family]:
         raise InvalidInputError(f"family {family!r} applies to {', '.join(FAMILIES[family])}; "
                                 f"not to {element!r}")
+    if criterion == "MC" and element not in MC_ELEMENTS:
+        raise InvalidInputError(f"criterion 'MC' applies to {', '.join(MC_ELEMENTS)}; not to "
+                                f"{element!r}")
+    if criterion == "MC" and family not in MC_FAMILIES:
+        raise InvalidInputError(f"criterion 'MC' has the families "
+                                f"{', '.join(sorted(MC_FAMILIES))}; not {family!r}")
     if type(count) is not int or not 1 <= count <= 100_000:
         raise InvalidInputError(f"count must be an integer in [1, 100000]; got {count!r}")
     if type(seed) is not int or not 0 <= seed < 2 ** 64:
@@ -185,8 +199,11 @@ def generate(element: str, criterion: str, family: str, count: int, seed: int, *
     Parameters
     ----------
     element : {"circle", "line", "plane", "sphere"}
-    criterion : {"LS", "MZ"}
-        Least squares (ISO 10360-6 Gaussian) or minimum zone (Chebyshev).
+    criterion : {"LS", "MZ", "MC"}
+        Least squares (ISO 10360-6 Gaussian), minimum zone (Chebyshev) or minimum
+        circumscribed (circle and sphere; families :data:`MC_FAMILIES`: contacts exactly on
+        the circle around the centre, the other points strictly inside, within the
+        family's form ratio of it).
     family : str
         One of :data:`FAMILIES`: ``full`` (whole feature), ``partial-arc`` (circle arcs and
         sphere caps of 180, 90, 30 degrees), ``n-sweep`` (n from the minimum to
@@ -228,7 +245,7 @@ def generate(element: str, criterion: str, family: str, count: int, seed: int, *
         rng = np.random.default_rng([seed, k, _CODES[element], _CODES[criterion],
                                      _CODES[family]])
         p = _draw(rng, element, criterion, family, k, count, n, n_max)
-        build = construct_mz if criterion == "MZ" else construct_ls
+        build = {"MZ": construct_mz, "LS": construct_ls, "MC": construct_mc}[criterion]
         text, ref, unc, extra = build(rng, element, family, p)
         params = {"seed": seed, "index": k, "n": len(text), "span_deg": p["span"],
                   "form_ratio": float(p["h"] / p["size"]), "offset_ratio": p["offset_ratio"],

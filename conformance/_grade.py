@@ -38,6 +38,10 @@ def printed(value) -> Decimal:
                                           f"float; got {type(value).__name__}")
     if not d.is_finite():
         raise reference.InvalidInputError(f"not a finite number: {value!r}")
+    if abs(d.as_tuple().exponent) > 1000 or abs(d.adjusted()) > 1000:
+        # beyond float64 either way; its half unit would overflow decimal's exponent range
+        raise reference.InvalidInputError(f"not a number in the graded range (decimal "
+                                          f"exponents within +-1000): {value!r}")
     return d
 
 

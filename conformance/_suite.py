@@ -172,33 +172,52 @@ def read_results(path) -> dict[str, dict]:
     return out
 
 
-def grade_suite(folder, results: dict, *, mpe=None) -> dict:
+def grade_suite(folder, results: dict, *, mpe=None, failures=None) -> dict:
     """Grade results (``{id: {center, direction, radius, form}}``) on a suite folder.
+
+    Parameters
+    ----------
+    folder : path
+    results : dict
+        Case id -> the program's values (text as printed, or floats).
+    mpe : dict, optional
+        :func:`conformance.parse_mpe`.
+    failures : dict, optional
+        Case id -> why the program gave no result (a crash, a timeout: see
+        :func:`conformance.run_program`); such a case fails with that reason.
 
     Returns
     -------
     dict
         ``grades`` (id -> :class:`conformance.CaseGrade`), ``passed`` (every case),
-        ``summary`` per parameter: cases graded, failed, the largest value and excess.
-        A case without a result fails ("no result").
+        ``summary`` per parameter: cases graded, failed, the largest value and excess,
+        ``manifest`` and ``cases`` (the suite's case documents, in order).  A case without
+        a result fails ("no result"), and so does one whose values cannot be graded (not
+        numbers, a zero direction, a vector of the wrong length: "unusable result").
     """
+    from ._performance import CaseGrade
+
     manifest, docs = read_suite(folder)
+    failures = dict(failures or {})
     grades = {}
     for doc in docs:
         res = results.get(doc["id"])
         ref = dict(doc["reference"])
         if res is None:
-            from ._performance import CaseGrade
-            grades[doc["id"]] = CaseGrade(doc["id"], False, {}, "no result")
+            why = failures.get(doc["id"])
+            grades[doc["id"]] = CaseGrade(doc["id"], False, {}, why or "no result")
             continue
         res = dict(res)
         if doc["element"] == "circle" and "center" in res:
             res["center"] = list(res["center"])[:2]
         if doc["element"] == "line" and "direction" in res:
             res["direction"] = list(res["direction"])[:2]
-        grades[doc["id"]] = grade_feature(doc["id"], doc["element"], ref, res,
-                                          size=doc["size"], uncertainty=doc["uncertainty"],
-                                          mpe=mpe)
+        try:
+            grades[doc["id"]] = grade_feature(doc["id"], doc["element"], ref, res,
+                                              size=doc["size"],
+                                              uncertainty=doc["uncertainty"], mpe=mpe)
+        except InvalidInputError as exc:
+            grades[doc["id"]] = CaseGrade(doc["id"], False, {}, f"unusable result: {exc}")
     summary = {}
     for name in PARAMETERS:
         pg = [g.parameters[name] for g in grades.values() if name in g.parameters]
@@ -209,4 +228,5 @@ def grade_suite(folder, results: dict, *, mpe=None) -> dict:
                              "mpe": max(p.mpe for p in pg),
                              "min_digits": min(p.digits for p in pg)}
     return {"suite": str(folder), "generator": manifest["generator"], "grades": grades,
-            "passed": all(g.passed for g in grades.values()), "summary": summary}
+            "passed": all(g.passed for g in grades.values()), "summary": summary,
+            "manifest": manifest, "cases": docs}

@@ -282,3 +282,42 @@ def test_write_suite_refuses_a_file(tmp_path):
     f.write_text("x")
     with pytest.raises(InvalidInputError, match="not a directory"):
         write_suite(f, generate("line", "MZ", "full", 1, seed=0), {})
+
+
+MC = {"circle": reference.minimum_circumscribed_circle,
+      "sphere": reference.minimum_circumscribed_sphere}
+
+
+@pytest.mark.parametrize("element", ["circle", "sphere"])
+def test_every_generated_mc_case_is_certified_with_the_constructed_radius(element):
+    """5 cases per MC family (60 over both elements): certified by the verifier, the
+    constructed radius inside the certified interval; independently, in exact rationals,
+    every point within the radius, the contacts on it, and no open half-plane (circle:
+    no angular gap of 180 degrees or more) free of contacts."""
+    from conformance import MC_FAMILIES
+    for family in MC_FAMILIES:
+        for case in generate(element, "MC", family, 5, seed=3, n_max=300):
+            pts = case.points()
+            r = MC[element](pts)
+            v = reference.verify(r.certificate, pts)
+            assert v.verdict is reference.Verdict.CERTIFIED, (case.id, v.reason)
+            R = Fraction(Decimal(case.reference["radius"]))
+            assert v.lower_bound - v.slack <= float(R) <= v.upper_bound + v.slack, case.id
+            d2 = _exact_radii(case)
+            assert max(d2) == R * R and sum(d == R * R for d in d2) >= 2, case.id
+            if element == "circle":
+                c = [float(Decimal(t)) for t in case.reference["center"]]
+                ang = sorted(math.atan2(float(Decimal(y)) - c[1], float(Decimal(x)) - c[0])
+                             for (x, y), d in zip(case.text, d2) if d == R * R)
+                gaps = [b - a for a, b in zip(ang, ang[1:])] + [ang[0] + 2 * math.pi - ang[-1]]
+                assert max(gaps) <= math.pi + 1e-12, case.id
+
+
+def test_mc_arguments():
+    with pytest.raises(InvalidInputError, match="criterion 'MC' applies to circle, sphere"):
+        generate("line", "MC", "full", 1, seed=0)
+    with pytest.raises(InvalidInputError, match="not 'partial-arc'"):
+        generate("circle", "MC", "partial-arc", 1, seed=0)
+    with pytest.raises(SystemExit):
+        main(["conformance", "generate", "--element", "plane", "--criterion", "MC",
+              "--family", "full", "--out", "unused"])

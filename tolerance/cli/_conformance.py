@@ -7,25 +7,30 @@ import argparse
 import json
 import sys
 
-from ._args import seed_int
+from ._args import positive_float, seed_int
 from ._main import EXIT_NOT_CERTIFIED, EXIT_OK, EXIT_USAGE
 
 __all__ = ["register"]
 
 _HELP = """\
-generate: write COUNT cases with known answers (exact minimum-zone constructions, or
-least-squares data by the null-space method with references recomputed in 40-digit
+generate: write COUNT cases with known answers (exact minimum-zone and, for circles and
+spheres, minimum-circumscribed constructions, or least-squares data by the null-space method with references recomputed in 40-digit
 arithmetic) into the new or empty folder --out: NIST .ds/.fit, CSV, JSON per case, and
 manifest.json with the SHA-256 of every file.  Deterministic from --seed.
 
-grade: grade a program's results (--results FILE.csv or .json, docs/conformance.md) on a
-suite: ISO 10360-6 performance values (position, orientation, size, form), rounding-aware
-(a value printed with k decimals is allowed half a unit of its last digit), against
---mpe (default 1e-9 of each case's size; orientation in radians).
+grade: grade programs on a suite: their results files (--results FILE.csv or .json), or
+the programs themselves (--program 'CMD {input} {output}': run once per case, the case's
+points in {input} (CSV x,y[,z]), its answer read from {output} or its standard output as
+JSON or CSV; --timeout seconds per case; a crash, timeout or unreadable answer fails that
+case).  Both options may be repeated.  ISO 10360-6 performance values (position,
+orientation, size, form), rounding-aware (a value printed with k decimals is allowed half a
+unit of its last digit), against --mpe (default 1e-9 of each case's size; orientation in
+radians).  --html FILE writes the conformance report (an existing file only with --force).
 
-exit codes: 0 success (grade: every case passed); 2 usage error; 3 invalid input (a suite
-file that differs from its manifest, a results file that cannot be read, an --out that is
-not an empty folder); 4 grade: at least one case failed.
+exit codes: 0 success (grade: every case of every program passed); 2 usage error; 3 invalid
+input (a suite file that differs from its manifest, a results file that cannot be read, an
+--out that is not an empty folder, an --html file that exists without --force); 4 grade: at
+least one case failed.
 """
 
 
@@ -71,7 +76,15 @@ def register(subparsers) -> None:
     r = sub.add_parser("grade", help="grade a program's results on a suite",
                        description=_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
     r.add_argument("suite", help="the folder written by 'conformance generate'")
-    r.add_argument("--results", required=True, help="the program's results (.csv or .json)")
+    r.add_argument("--results", action="append", default=[], metavar="FILE",
+                   help="a program's results (.csv or .json); may be repeated")
+    r.add_argument("--program", action="append", default=[], metavar="CMD",
+                   help="a program to run on every case: a command line with {input} and "
+                   "optionally {output}, {element}, {criterion}, {id}; may be repeated")
+    r.add_argument("--timeout", type=positive_float, default=60.0,
+                   help="seconds per case for --program (default 60)")
+    r.add_argument("--html", metavar="FILE", help="write the conformance report (.html)")
+    r.add_argument("--force", action="store_true", help="replace an existing --html file")
     r.add_argument("--mpe", help="maximum permissible errors: '1e-6' for every parameter, "
                    "or 'size=1e-6,form=2e-6,position=...,orientation=...'")
     r.add_argument("--json", action="store_true", help="print the grades as JSON")
@@ -85,12 +98,17 @@ def _no_action(args) -> int:
 
 
 def _generate(args) -> int:
-    from conformance import FAMILIES, generate, min_points, write_suite
+    from conformance import (FAMILIES, MC_ELEMENTS, MC_FAMILIES, generate, min_points,
+                             write_suite)
     from .. import __version__
 
     if args.element not in FAMILIES[args.family]:
         args._parser.error(f"--family {args.family} applies to "
                            f"{', '.join(FAMILIES[args.family])}; not to {args.element}")
+    if args.criterion == "MC" and (args.element not in MC_ELEMENTS
+                                   or args.family not in MC_FAMILIES):
+        args._parser.error(f"--criterion MC applies to {', '.join(MC_ELEMENTS)} with the "
+                           f"families {', '.join(MC_FAMILIES)}")
     lo = min_points(args.element, args.criterion)
     for opt, v in (("--n", args.n), ("--n-max", args.n_max)):
         if v is not None and v < lo:
@@ -107,27 +125,78 @@ def _generate(args) -> int:
 
 
 def _grade(args) -> int:
-    from conformance import grade_suite, parse_mpe, read_results
+    import hashlib
+    import os
+    from pathlib import Path
 
+    from conformance import grade_suite, parse_mpe, read_results, read_suite, run_program
+    from conformance._html import render_html
+    from reference import InvalidInputError
+    from tolerance.io import Outputs
+
+    if not args.results and not args.program:
+        args._parser.error("give --results FILE or --program CMD (either may be repeated)")
     mpe = parse_mpe(args.mpe) if args.mpe is not None else None
-    report = grade_suite(args.suite, read_results(args.results), mpe=mpe)
+    manifest, _docs = read_suite(args.suite)
+    suite_files = [os.path.join(args.suite, name) for name in manifest["sha256"]]
+    outputs = Outputs(list(args.results) + suite_files + [os.path.join(args.suite,
+                                                                       "manifest.json")])
+    if args.html is not None:  # checked before any program runs
+        outputs.add("--html", args.html, formats={".html": "HTML", ".htm": "HTML"})
+        if os.path.lexists(args.html) and not args.force:
+            raise InvalidInputError(f"--html {args.html}: the file exists; give --force to "
+                                    f"replace it")
+    reports = []
+    for path in args.results:
+        rep = grade_suite(args.suite, read_results(path), mpe=mpe)
+        reports.append(rep | {"program": path, "runs": None, "timeout": None})
+    for command in args.program:
+        runs = run_program(args.suite, command, timeout=args.timeout)
+        results = {k: r.result for k, r in runs.items() if r.status == "ok"}
+        failures = {k: f"{r.status}: {r.message}" for k, r in runs.items()
+                    if r.status != "ok"}
+        rep = grade_suite(args.suite, results, mpe=mpe, failures=failures)
+        reports.append(rep | {"program": command, "runs": runs, "timeout": args.timeout})
+    if args.html is not None:
+        mhash = hashlib.sha256(Path(args.suite, "manifest.json").read_bytes()).hexdigest()
+        rel = os.path.relpath(args.suite, os.path.dirname(os.path.abspath(args.html)))
+        outputs.put("--html", render_html(reports, suite=args.suite, suite_sha256=mhash,
+                                          data_href=Path(rel).as_posix() + "/"))
+        outputs.commit()
     if args.json:
-        doc = {"schema": "tolerance.conformance-grade/1", "suite": report["suite"],
-               "generator": report["generator"], "passed": report["passed"],
-               "summary": report["summary"],
-               "cases": {k: {"passed": g.passed, "message": g.message,
-                             "parameters": {n: vars(p) for n, p in g.parameters.items()}}
-                         for k, g in report["grades"].items()}}
+        docs = [_grade_doc(rep) for rep in reports]
+        doc = docs[0] if len(docs) == 1 else {"schema": "tolerance.conformance-grades/1",
+                                               "passed": all(d["passed"] for d in docs),
+                                               "programs": docs}
         sys.stdout.write(json.dumps(doc, indent=1) + "\n")
     else:
-        for name, s in report["summary"].items():
-            print(f"{name:12s} {s['graded']:5d} graded {s['failed']:5d} failed  "
-                  f"max {s['max_value']:.3g}  max excess {s['max_excess']:.3g}  "
-                  f"MPE {s['mpe']:.3g}  min digits {s['min_digits']}")
-        for k, g in report["grades"].items():
-            if not g.passed:
-                print(f"FAIL {k}: {g.message}")
-        n = len(report["grades"])
-        failed = sum(not g.passed for g in report["grades"].values())
-        print(f"{n - failed} of {n} cases passed")
-    return EXIT_OK if report["passed"] else EXIT_NOT_CERTIFIED
+        for rep in reports:
+            if len(reports) > 1 or rep["runs"] is not None:
+                print(f"== {rep['program']}")
+            _print_grades(rep)
+    return EXIT_OK if all(rep["passed"] for rep in reports) else EXIT_NOT_CERTIFIED
+
+
+def _grade_doc(rep) -> dict:
+    runs = rep["runs"] or {}
+    return {"schema": "tolerance.conformance-grade/1", "program": rep["program"],
+            "suite": rep["suite"], "generator": rep["generator"], "passed": rep["passed"],
+            "summary": rep["summary"],
+            "cases": {k: {"passed": g.passed, "message": g.message,
+                          "parameters": {n: vars(p) for n, p in g.parameters.items()}}
+                      | ({"run": {"status": runs[k].status, "seconds": runs[k].seconds}}
+                         if k in runs else {})
+                      for k, g in rep["grades"].items()}}
+
+
+def _print_grades(report) -> None:
+    for name, s in report["summary"].items():
+        print(f"{name:12s} {s['graded']:5d} graded {s['failed']:5d} failed  "
+              f"max {s['max_value']:.3g}  max excess {s['max_excess']:.3g}  "
+              f"MPE {s['mpe']:.3g}  min digits {s['min_digits']}")
+    for k, g in report["grades"].items():
+        if not g.passed:
+            print(f"FAIL {k}: {g.message}")
+    n = len(report["grades"])
+    failed = sum(not g.passed for g in report["grades"].values())
+    print(f"{n - failed} of {n} cases passed")
