@@ -399,8 +399,9 @@ def validate_points(points, *, dim: int | tuple[int, ...] = 2, min_points: int =
                 f"{name}: row {row} has a coordinate of magnitude "
                 f"{float(a[row][bad[row]][0]):.3g}; coordinates below 1e-150 / above 1e150 "
                 "(other than 0) are not supported", row=row)
-        if ps.text is not None:
-            _check_text_range(ps, name)
+        if ps.text is not None and not ps._frac_cache.get("text_range"):
+            _check_text_range(ps, name)  # once per PointSet: its text does not change
+            ps._frac_cache["text_range"] = True
     if ps.n < min_points:
         raise InvalidInputError(
             f"{name}: at least {min_points} points are needed; got {ps.n}")
@@ -417,8 +418,12 @@ def _check_text_range(ps: PointSet, name: str) -> None:
     """Decimal text whose float is 0 but whose value is not (``1e-400``), or whose exponent
     is so large that exact arithmetic on it would not end: refused like out-of-range
     floats.  Only cells with an exponent are inspected (plain decimals are in range once
-    their float is)."""
-    for row, cells in enumerate(ps.text):
+    their float is); a text that knows which rows have one (``exponent_rows()``, as
+    :class:`tolerance.io`'s rows cut from a file's bytes) names them, else every row is
+    looked at."""
+    rows = getattr(ps.text, "exponent_rows", None)
+    for row in (rows() if rows is not None else range(len(ps.text))):
+        cells = ps.text[row]
         for c in cells:
             if "e" not in c and "E" not in c:
                 continue
