@@ -16,6 +16,7 @@ import pytest
 
 import reference
 import tolerance
+from tolerance.filters import evaluate_roundness
 import tolerance.report as rp
 from tolerance.report import _rounding
 from reference import CircleResult, Verdict, Verification
@@ -31,7 +32,9 @@ JYWE_MZC_WIDTH = "0.0085374644"
 #: every name of the tolerance.circle/1 document (docs/cli.md); a rename breaks users
 TOP_KEYS = {"schema", "feature", "n_points", "input_sha256", "points_sha256", "source",
             "format", "exact_input", "indexing", "notes", "dropped_column", "projection",
-            "references", "library", "units", "decision"}
+            "references", "library", "units", "decision",
+            # the evaluation (null without one): tests/test_report_roundness.py
+            "parameters", "filter", "harmonics"}
 #: ``units`` (the input's) and ``form`` (RONt in the report unit) name the unit beside
 #: each value group (docs/cli.md, "Units")
 ENTRY_KEYS = {
@@ -82,7 +85,11 @@ def evaluate(points):
 
 
 def report_of(points, **kw):
-    return circle_report(evaluate(points), **describe_input(points), **kw)
+    """The report as ``tolerance circle`` builds it: the four references and the
+    evaluation of the unfiltered profile (parameters, polar plot)."""
+    results = evaluate(points)
+    return circle_report(results, **describe_input(points),
+                         evaluation=evaluate_roundness(points, results), **kw)
 
 
 @pytest.fixture(scope="module")
@@ -145,7 +152,8 @@ def test_report_is_pure_no_verifier_or_solver_is_called(jywe, monkeypatch):
     for name in ("verify", "minimum_zone_circle", "least_squares_circle",
                  "minimum_circumscribed_circle", "maximum_inscribed_circle"):
         monkeypatch.setattr(reference, name, forbidden)
-    again = circle_report(results, **describe_input(pts), environment=rep.environment)
+    again = circle_report(results, **describe_input(pts), environment=rep.environment,
+                          evaluation=rep.evaluation)
     assert to_json(again) == to_json(rep)
     assert to_text(again) == to_text(rep) and to_html(again) == to_html(rep)
 
@@ -342,7 +350,9 @@ def test_text_table_is_todays_layout(jywe):
 # --------------------------------------------------------------------------- HTML content
 
 ALLOWED_TAGS = {"html", "head", "meta", "title", "style", "body", "h1", "h2", "p", "table",
-                "tr", "th", "td", "span", "br", "b", "section", "ul", "li"}
+                "tr", "th", "td", "span", "br", "b", "section", "ul", "li",
+                # the inline SVG polar plot and harmonic chart (no script, no link)
+                "div", "svg", "line", "text", "circle", "polygon", "path", "rect"}
 
 
 def test_html_has_every_section(jywe):

@@ -19,13 +19,14 @@ import numpy as np
 import reference
 from reference import InvalidInputError, Verdict
 
-from ..io import Outputs, load_example, read_points
+from ..io import Outputs, UsageError, load_example, read_points
 from ._fitters import add_fitter_arguments, check_fitter_options, format_fitters, run_fitters
 from ._args import decimal_text
 from ._main import EXIT_NOT_CERTIFIED, EXIT_OK, EXIT_OUT_OF_TOLERANCE
 from ..report import (CERTIFICATES_SCHEMA, REFERENCES, REPORT_SCHEMA, CircleReport,
                       certificates_document, circle_report, describe_input, json_safe, to_html,
-                      to_json, to_text)
+                      to_json, to_pdf, to_text)
+from ..filters import CUTOFFS_UPR, FILTER_TYPES, evaluate_roundness
 from ..report._decision import (CONFORMANCE_PROVED, DECISION_REFERENCES,
                                 NONCONFORMANCE_PROVED, UNITS, check_limits)
 
@@ -55,9 +56,17 @@ nonconformance proved if RONt > T + U, otherwise not proved either way. The cert
 verdict is about the computation (the zone is minimal for these points); the decision is
 about the part.
 
+parameters: RONt, RONp, RONv, RONq (ISO 12181-1) about each reference circle, of the
+points as given (only the certified MZC RONt is proved); --filter UPR adds the ISO 16610-21
+Gaussian filter of the closed profile (about the LSC centre, resampled onto equiangular
+angles when needed; at least 7 points per cut-off undulation, ISO 12181-2) and the four
+references and parameters of the filtered profile (computed, not proved); --harmonics N
+the amplitudes of undulations 1..N. The HTML and PDF reports draw the polar plot.
+
 exit codes: 0 every certificate certified (a MIC refused or left undecided on a short arc
 is reported, not counted) and no nonconformance proved; 2 usage error; 3 invalid input
-(also a file that looks like polar (theta, r) columns, unless --xy); 4 a reference is not
+(also a file that looks like polar (theta, r) columns, unless --xy; too few points per
+cut-off for --filter, a gap, too many --harmonics); 4 a reference is not
 certified (the report is still printed and the certificates still written; outranks 5);
 5 out of tolerance: nonconformance proved (with --strict also a result not proved either
 way, the supplier's rule: only proved conformance is accepted).
@@ -81,9 +90,25 @@ def register(subparsers) -> None:
                    help="write a printable one-page HTML report (header, the four circles, "
                         "contacts, the verification of every certificate, provenance, "
                         "signature lines) to OUT.html")
+    p.add_argument("--pdf", metavar="OUT.pdf",
+                   help="write the report as PDF (the text report's content, the polar plot "
+                        "and harmonic chart; needs matplotlib: pip install "
+                        "'tolerance[report]'); an existing file only with --force")
+    p.add_argument("--force", action="store_true",
+                   help="let --pdf replace an existing file")
     p.add_argument("--part", metavar="TEXT",
-                   help="part or drawing identification for the --html header (default: a "
-                        "blank line to fill in)")
+                   help="part or drawing identification for the --html and --pdf header "
+                        "(default: a blank line to fill in)")
+    p.add_argument("--filter", type=int, choices=CUTOFFS_UPR, metavar="UPR",
+                   help="ISO 16610-21 Gaussian filter of the profile with this cut-off in "
+                        "undulations per revolution (ISO 12181-2: "
+                        + ", ".join(map(str, CUTOFFS_UPR)) + "; default: no filter, the "
+                        "evaluation the certificates cover)")
+    p.add_argument("--filter-type", choices=FILTER_TYPES, default=None,
+                   help="filter type (gaussian, the ISO 16610-21 default; needs --filter)")
+    p.add_argument("--harmonics", type=int, metavar="N",
+                   help="harmonic analysis: amplitudes and phases of undulations 1..N of "
+                        "the unfiltered profile (N >= 1)")
     p.add_argument("--units", choices=UNITS, default="mm",
                    help="unit of the input's coordinates (default mm); stated in every "
                         "rendering, never converted")
@@ -244,9 +269,31 @@ def _refuse_polar(args, points) -> None:
         "x, y anyway")
 
 
+def _pdf_options(args, outputs) -> None:
+    """``--pdf``: a new file (or ``--force``), and matplotlib installed (usage errors)."""
+    err = args._parser.error
+    if args.force and args.pdf is None:
+        err("--force needs --pdf")
+    if args.pdf is None:
+        return
+    outputs.add("--pdf", args.pdf, formats={".pdf": "PDF"})
+    if os.path.lexists(args.pdf) and not args.force:
+        raise InvalidInputError(f"--pdf {args.pdf}: the file exists; give --force to replace "
+                                "it")
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        raise UsageError("--pdf needs matplotlib, which is not installed: "
+                         'pip install "tolerance[report]"') from None
+
+
 def _run(args) -> int:
-    if args.part is not None and not args.html:
-        args._parser.error("--part needs --html")
+    if args.part is not None and not (args.html or args.pdf):
+        args._parser.error("--part needs --html or --pdf")
+    if args.filter_type is not None and args.filter is None:
+        args._parser.error("--filter-type needs --filter UPR")
+    if args.harmonics is not None and args.harmonics < 1:
+        args._parser.error(f"--harmonics must be >= 1; got {args.harmonics}")
     _decision_options(args)
     if (args.file is None) == (args.example is None):
         args._parser.error("give exactly one of FILE (or '-') and --example NAME")
@@ -256,12 +303,17 @@ def _run(args) -> int:
         path = getattr(args, option[2:])
         if path is not None:
             outputs.add(option, path)
+    _pdf_options(args, outputs)
     check_fitter_options(args, outputs)
     points = load_input(args)
     _refuse_polar(args, points)
     results = evaluate_circles(points)
+    evaluation = evaluate_roundness(points, results, cutoff=args.filter,
+                                    filter_type=args.filter_type or "gaussian",
+                                    n_harmonics=args.harmonics)
     report = circle_report(results, **describe_input(points), part=args.part,
-                           date=report_date() if args.html else None, units=args.units,
+                           date=report_date() if (args.html or args.pdf) else None,
+                           units=args.units, evaluation=evaluation,
                            form_units=args.report_units, tolerance=args.tolerance,
                            uncertainty=args.uncertainty,
                            decision_reference=args.decision_reference or "MZC")
@@ -274,6 +326,8 @@ def _run(args) -> int:
         outputs.put("--certificate", json.dumps(cert, indent=1, allow_nan=False) + "\n")
     if args.html is not None:
         outputs.put("--html", to_html(report))
+    if args.pdf is not None:
+        outputs.put("--pdf", to_pdf(report))
     outputs.commit()
     if args.json:
         sys.stdout.write(json.dumps(doc, indent=2, allow_nan=False) + "\n")

@@ -165,7 +165,8 @@ def evaluate_roundness(points, results=None, *, cutoff=None, filter_type="gaussi
     lsc = results["LSC"]
     if isinstance(lsc, BaseException):
         raise InvalidInputError(f"the LSC defines the profile's angles: {lsc}")
-    profile = closed_profile(points, lsc.center, lsc.radius)
+    profile = closed_profile(points, lsc.center, lsc.radius,
+                             equiangular=c is not None or n_harmonics is not None)
     raw = _parameters(points, results)
     grid_f, filtered, harm = None, (), None
     if n_harmonics is not None:

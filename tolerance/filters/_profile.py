@@ -48,10 +48,11 @@ class ClosedProfile:
         every point, in input order.
     theta0 : float
         Angle of the first grid point (the smallest point angle).
-    grid : ndarray, shape (n,)
+    grid : ndarray, shape (n,), or None
         The deviations at ``theta0 + 2 pi j / n``, ``j = 0..n-1``: the points' own when
         they are equiangular (:data:`EQUIANGULAR_RTOL`), else periodic linear interpolation
-        of the deviation against the angle.
+        of the deviation against the angle; ``None`` when two points share an angle and no
+        grid was asked for (:func:`closed_profile`).
     resampled : bool
         ``True`` when :attr:`grid` was interpolated.
     max_gap : float
@@ -78,8 +79,8 @@ class ClosedProfile:
 
     @property
     def n(self) -> int:
-        """Number of grid points (the number of points)."""
-        return int(self.grid.size)
+        """Number of points (and of grid points)."""
+        return int(self.theta.size)
 
     @property
     def grid_theta(self) -> np.ndarray:
@@ -95,7 +96,7 @@ class ClosedProfile:
         return np.c_[self.center[0] + r * np.cos(t), self.center[1] + r * np.sin(t)]
 
 
-def closed_profile(points, center, radius) -> ClosedProfile:
+def closed_profile(points, center, radius, *, equiangular: bool = True) -> ClosedProfile:
     """The closed profile of ``points`` about ``center`` (ordered by angle, equiangular grid).
 
     The angles and radial deviations are measured about ``center`` (for a roundness report
@@ -103,7 +104,8 @@ def closed_profile(points, center, radius) -> ClosedProfile:
     points not already equiangular are resampled onto ``n`` equiangular angles from the
     smallest point angle by periodic linear interpolation of the deviation against the
     angle.  Two points at the same angle (more than one revolution, a repeated point) are
-    refused.
+    refused, unless ``equiangular=False``: then the profile has no grid (``grid`` is
+    ``None``; enough for the polar plot and the parameters).
 
     Parameters
     ----------
@@ -111,6 +113,8 @@ def closed_profile(points, center, radius) -> ClosedProfile:
     center : sequence of 2 floats
     radius : float
         The reference radius ``R``; deviations ``|p - c| - R``.
+    equiangular : bool
+        ``False``: no grid when two points share an angle (instead of an error).
 
     Returns
     -------
@@ -142,6 +146,10 @@ def closed_profile(points, center, radius) -> ClosedProfile:
     n = ts.size
     gaps = np.diff(np.r_[ts, ts[0] + 2.0 * math.pi])
     if np.any(gaps[:-1] <= 0.0):
+        if not equiangular:
+            return ClosedProfile(center=(float(c[0]), float(c[1])), radius=R, theta=theta,
+                                 deviation=dev, theta0=float(ts[0]), grid=None,
+                                 resampled=False, max_gap=float(gaps.max()))
         j = int(np.argmin(gaps[:-1]))
         raise InvalidInputError(
             f"points {int(order[j])} and {int(order[j + 1])} (0-based) lie at the same angle "

@@ -12,8 +12,11 @@ Straightness and flatness (``tolerance line``, ``tolerance plane``; ``_form.py``
     form_report
 Spheres, cylinders and cones (``tolerance sphere|cylinder|cone``; ``_element.py``)
     element_report, format_element_report, ELEMENTS
-Renderings (``_json.py``, ``_text.py``, ``_html.py``)
-    to_json, to_text, to_html (roundness); format_form_report (lines and planes); json_safe;
+Renderings (``_json.py``, ``_text.py``, ``_html.py``, ``_pdf.py``)
+    to_json, to_text, to_html, to_pdf (roundness; the PDF needs matplotlib, the ``report``
+    extra); the polar plot and harmonic chart (``_plot.py``: SVG in the HTML, vector in
+    the PDF); the ISO 12181-1 parameters, filter and harmonics of an evaluation
+    (``_roundness.py``, from :func:`tolerance.filters.evaluate_roundness`); format_form_report (lines and planes); json_safe;
     certificates_document (the ``--certificate`` file)
 Units and decisions (``_decision.py``)
     UNITS, unit_factor (exact: 1 in = 25.4 mm, 1 mm = 1000 um), Decision, decide (ISO 14253-1
@@ -72,6 +75,7 @@ from ._decision import UNITS, Decision, decide, unit_factor
 from ._element import ELEMENTS, element_report, format_element_report
 from ._form import form_report
 from ._html import to_html
+from ._pdf import to_pdf
 from ._json import CERTIFICATES_SCHEMA, certificates_document, json_safe, to_json
 from ._rounding import decimals_for_uncertainty, fixed_point, round_half_even
 from ._text import format_form_report, to_text
@@ -81,13 +85,13 @@ __all__ = ["CircleReport", "ReferenceEntry", "circle_report", "describe_input", 
            "json_safe", "REFERENCES", "ISO_12181_1", "REPORT_SCHEMA",
            "form_report", "format_form_report", "certificates_document", "CERTIFICATES_SCHEMA",
            "fixed_point", "element_report", "format_element_report", "ELEMENTS",
-           "UNITS", "Decision", "decide", "unit_factor"]
+           "UNITS", "Decision", "decide", "unit_factor", "to_pdf"]
 
 # The public functions are documented, shown and doctested as ``tolerance.report.NAME``
 # (numpy's ``set_module`` convention): their examples run with this namespace.
 for _func in (circle_report, describe_input, to_json, to_text, to_html, json_safe,
               decimals_for_uncertainty, round_half_even, form_report, format_form_report,
               certificates_document, fixed_point, element_report, format_element_report,
-              decide, unit_factor):
+              decide, unit_factor, to_pdf):
     _func.__module__ = __name__
 del _func

@@ -170,6 +170,10 @@ class CircleReport:
         :func:`tolerance.report.unit_factor`).
     decision : Decision or None
         The ISO 14253-1 decision on a RONt limit (``None`` without a tolerance).
+    evaluation : RoundnessEvaluation or None
+        The profile about the LSC centre, RONt/p/v/q unfiltered and filtered (ISO 16610-21
+        Gaussian), the harmonics (:func:`tolerance.filters.evaluate_roundness`); ``None``:
+        the report shows the reference circles only.
 
     Examples
     --------
@@ -208,6 +212,7 @@ class CircleReport:
     units: str = "mm"
     form_units: str = "mm"
     decision: Decision | None = None
+    evaluation: Any = field(default=None, hash=False, compare=False)
 
     def __getitem__(self, name: str) -> ReferenceEntry:
         """The entry named ``name`` (``"LSC"``, ``"MZC"``, ``"MCC"``, ``"MIC"``)."""
@@ -456,7 +461,8 @@ def circle_report(results: Mapping[str, Any], *, source: str | None, input_sha25
                   date: str | None = None,
                   environment: Sequence[tuple[str, str]] | None = None,
                   units: str = "mm", form_units: str | None = None, tolerance=None,
-                  uncertainty=None, decision_reference: str = "MZC") -> CircleReport:
+                  uncertainty=None, decision_reference: str = "MZC",
+                  evaluation=None) -> CircleReport:
     """Gather the four reference circles and the input's facts into a :class:`CircleReport`.
 
     A pure function: no solver, no verifier, no I/O, no clock.
@@ -487,6 +493,10 @@ def circle_report(results: Mapping[str, Any], *, source: str | None, input_sha25
         without ``tolerance`` is a ``ValueError``.
     decision_reference : {"MZC", "LSC", "MCC", "MIC"}
         Whose RONt is compared (default MZC, the ISO 12181 default association).
+    evaluation : RoundnessEvaluation, optional
+        From :func:`tolerance.filters.evaluate_roundness` on the same points and
+        ``results``: the parameters, the filtered profile, the harmonics and the polar plot
+        of the renderings.
 
     Returns
     -------
@@ -537,7 +547,7 @@ def circle_report(results: Mapping[str, Any], *, source: str | None, input_sha25
         resolution=resolution, part=part, date=date, library_version=__version__,
         environment=tuple((str(a), str(b)) for a, b in
                           (environment if environment is not None else _environment())),
-        units=units, form_units=form_units, decision=decision)
+        units=units, form_units=form_units, decision=decision, evaluation=evaluation)
 
 
 # ------------------------------------------------- views shared by the text and HTML renderings

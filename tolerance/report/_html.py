@@ -8,6 +8,7 @@ from ._circle import (ISO_12181_1, REPORT_SCHEMA, CircleReport, _all_notes,
                       _contacts, _rows)
 from ._decision import DECISION_RULE, UNIT_DEFINITIONS, UNIT_SYMBOLS
 from ._rounding import _ROUNDING_RULE, _quoted_uncertainty, round_half_even
+from ._roundness import evaluation_html
 from ._text import _computation, _exact_text
 
 __all__ = ["to_html"]
@@ -45,6 +46,8 @@ table.sign th { border: none; background: none; vertical-align: bottom; font-wei
 table.sign td.name { width: 34%; } table.sign td.sig { width: 26%; }
 table.sign td.date { width: 14%; } table.sign th.role { width: 13%; }
 .fill { display: inline-block; min-width: 60mm; border-bottom: 0.6pt solid #000; }
+.plots { display: flex; gap: 4mm; align-items: flex-start; flex-wrap: wrap; }
+.plots svg { flex: none; }
 section, tr { page-break-inside: avoid; break-inside: avoid; }
 @media print { body { padding: 0; font-size: 8pt; } }
 """
@@ -193,6 +196,7 @@ def to_html(report: CircleReport) -> str:
       "of the thinnest annulus about the reference centre that holds every point.</p>")
     w("</section>")
     _decision_section(report, w)
+    evaluation_html(report, w)
 
     contacts = _contacts(report)
     if contacts:

@@ -10,6 +10,7 @@ from typing import Any
 
 from ._circle import REPORT_SCHEMA, CircleReport, ReferenceEntry, _ints
 from ._decision import DECISION_RULE, UNIT_DEFINITIONS, convert
+from ._roundness import evaluation_json
 
 __all__ = ["json_safe", "to_json", "certificates_document", "CERTIFICATES_SCHEMA"]
 
@@ -97,7 +98,10 @@ def to_json(report: CircleReport) -> dict:
     HTML-header facts and not part of this schema.  ``units`` names the input's unit (every
     ``center``, ``radius``, ``r_inner``, ``r_outer``, ``ront`` and the verification) and the
     form unit of each entry's ``form.ront`` (the exact product, rounded once to a float);
-    ``decision`` is ``null`` without a tolerance.
+    ``decision`` is ``null`` without a tolerance.  ``parameters`` (RONt/p/v/q of the points
+    as given about each reference, which of them are proved), ``filter`` (the ISO 16610-21
+    Gaussian filter and the parameters of the filtered profile) and ``harmonics`` are
+    ``null`` without an evaluation (``circle_report(..., evaluation=...)``).
 
     Parameters
     ----------
@@ -139,6 +143,7 @@ def to_json(report: CircleReport) -> dict:
         "units": {"input": report.units, "lengths": report.units, "form": report.form_units,
                   "definitions": UNIT_DEFINITIONS},
         "decision": _json_decision(report),
+        **evaluation_json(report),
         "library": {"name": "tolerance", "version": report.library_version},
     })
 

@@ -10,6 +10,7 @@ from reference import Verdict
 from ._circle import CircleReport, _all_notes, _contacts, _rows
 from ._decision import UNIT_DEFINITIONS
 from ._rounding import _quoted_uncertainty, fixed_point, round_half_even
+from ._roundness import evaluation_lines
 
 __all__ = ["to_text", "format_form_report"]
 
@@ -150,6 +151,7 @@ def to_text(report: CircleReport) -> str:
     lines.append(_units_sentence(report))
     lines.append(_rounding_sentence(report))
     lines.extend(decision_lines(report))
+    lines.extend(evaluation_lines(report))
     notes = _all_notes(report)
     if notes:
         lines.append("notes:")
