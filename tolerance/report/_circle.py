@@ -437,18 +437,35 @@ def describe_input(points) -> dict[str, Any]:
 
 
 def _resolution(text) -> str | None:
-    """The finest decimal place in the text, as a decimal string (``"0.001"``)."""
+    """The finest decimal place in the text, as a decimal string (``"0.001"``): the
+    smallest exponent of a cell read as a :class:`~decimal.Decimal` (``"1.250"`` -3,
+    ``"7"`` 0, ``"2e-5"`` -5).  Rows read from a large file carry it (``text.exponent``,
+    found on the bytes by :func:`tolerance.read_points`); otherwise a plain decimal's
+    exponent is minus its digits after the point and only other cells are read as Decimal.
+    """
     if text is None:
         return None
-    exp = None
+    exp = getattr(text, "exponent", None)
+    if exp is not None:
+        return format(Decimal(1).scaleb(exp), "f")
+    import re
+
+    plain = re.compile(r"[+-]?(?:[0-9]+(?:\.([0-9]*))?|\.([0-9]+))\Z").match
+    frac = -1  # most digits after the point among plain decimals (-1: no plain cell)
     for row in text:
         for cell in row:
+            m = plain(cell)
+            if m is not None:
+                frac = max(frac, len(m.group(1) or m.group(2) or ""))
+                continue
             try:
                 e = Decimal(cell).as_tuple().exponent
             except ArithmeticError:
                 continue
             if isinstance(e, int):
                 exp = e if exp is None else min(exp, e)
+    if frac >= 0:
+        exp = -frac if exp is None else min(exp, -frac)
     return None if exp is None else format(Decimal(1).scaleb(exp), "f")
 
 
