@@ -35,7 +35,9 @@ DATA = Path(__file__).resolve().parent / "data" / "certificates_before_split.jso
 STDLIB = frozenset({"__future__", "collections", "dataclasses", "decimal", "enum", "fractions",
                     "functools", "hashlib", "itertools", "json", "math", "operator", "re",
                     "threading", "types", "typing", "weakref"})
-THIRD_PARTY = frozenset({"numpy"})
+#: numba compiles the one-pass float filters (strict IEEE arithmetic, the same operations as
+#: the numpy blocks; tests/test_kernels.py checks them bit for bit)
+THIRD_PARTY = frozenset({"numpy", "numba"})
 
 
 def trusted_files() -> list[Path]:
@@ -45,7 +47,8 @@ def trusted_files() -> list[Path]:
              "verifier/circle.py", "verifier/circle_mic.py", "verifier/flat_claims.py",
              "verifier/flat_geometry.py", "verifier/flat.py", "verifier/line3.py",
              "exact/__init__.py", "verifier/__init__.py",
-             "verifier/sphere_geometry.py", "verifier/sphere.py", "verifier/cylinder.py"]
+             "verifier/sphere_geometry.py", "verifier/sphere.py", "verifier/cylinder.py",
+             "exact/_kernels.py"]
     return [ROOT / p for p in order]
 
 

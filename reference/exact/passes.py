@@ -10,10 +10,35 @@ The solvers' own passes (Kasa and Gauss-Newton sums) are in :mod:`reference.solv
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from reference.exact.numbers import U
 
 
 CHUNK = 1 << 16
+
+#: rows from which the compiled kernels of :mod:`reference.exact._kernels` are used (below,
+#: the numpy blocks: small inputs never import numba)
+JIT_MIN_ROWS = 1 << 15
+
+_KERNELS = []
+
+
+def kernels(n: int):
+    """The compiled kernels module for an array of ``n`` rows, or ``None`` (small arrays,
+    or numba not installed): the caller then runs its numpy blocks, which compute the
+    same floats."""
+    if n < JIT_MIN_ROWS:
+        return None
+    if not _KERNELS:
+        try:
+            from reference.exact import _kernels
+        except ImportError:  # numba missing: the numpy path is complete on its own
+            _kernels = None
+        _KERNELS.append(_kernels)
+    return _KERNELS[0]
 
 
 def sq_dist(blk, cx, cy, d2, t):
@@ -30,12 +55,39 @@ def blocks(n):
         yield a, min(n, a + CHUNK)
 
 
+_INF_BITS = 0x7FF0000000000000
+
+
+def finite_range(v: np.ndarray):
+    """``(finite, amax, amin)`` of a C-contiguous float64 array with the compiled kernel:
+    are all values finite, the largest ``|x|`` and the smallest nonzero ``|x|`` (inf if
+    none); ``None`` when the kernel is not used (small array, no numba, not contiguous)."""
+    k = kernels(v.shape[0] if v.ndim else 0)
+    if k is None or not v.flags.c_contiguous or v.dtype != np.float64:
+        return None
+    hi, lo = k.abs_bits_range(v.reshape(-1).view(np.uint64))
+    hi, lo = int(hi), int(lo)
+    if hi >= _INF_BITS:
+        return False, math.inf, 0.0
+    amax = float(np.array(hi, dtype=np.uint64).view(np.float64))
+    amin = math.inf if lo == 2**64 - 1 else float(np.array(lo + 1, dtype=np.uint64).view(np.float64))
+    return True, amax, amin
+
+
 def radial_extremes(v, cx, cy, *, block_maxima=None):
     """Farthest and nearest point from (cx, cy): ``(d2max, imax, d2min, imin)`` in float.
 
     ``block_maxima``, a list, receives ``(d2, index)`` of the farthest point of every
     block: a cheap sample of far points spread over the data."""
     n = v.shape[0]
+    k = kernels(n)
+    if k is not None:
+        if block_maxima is None:
+            hi, ih, lo, il = k.radial_extremes(v, float(cx), float(cy))
+        else:
+            hi, ih, lo, il, bd, bi = k.radial_extremes_blocks(v, float(cx), float(cy), CHUNK)
+            block_maxima.extend(zip(bd.tolist(), bi.tolist()))
+        return float(hi), int(ih), float(lo), int(il)
     best_hi, i_hi, best_lo, i_lo = -np.inf, 0, np.inf, 0
     buf = np.empty(CHUNK)
     tmp = np.empty(CHUNK)
@@ -59,6 +111,10 @@ def radial_outside(v, cx, cy, lo2, hi2):
     """Indices and float squared distances of the points with ``d2 <= lo2`` or
     ``d2 >= hi2`` about (cx, cy), plus ``(d2max, d2min)`` over all points."""
     n = v.shape[0]
+    k = kernels(n)
+    if k is not None:
+        idx, d2v, dmax, dmin = k.radial_outside(v, float(cx), float(cy), float(lo2), float(hi2))
+        return idx, d2v, float(dmax), float(dmin)
     buf = np.empty(CHUNK)
     tmp = np.empty(CHUNK)
     mask = np.empty(CHUNK, dtype=bool)
@@ -83,3 +139,36 @@ def radial_outside(v, cx, cy, lo2, hi2):
     idx = np.concatenate(idx_parts) if idx_parts else np.zeros(0, dtype=np.intp)
     d2v = np.concatenate(d2_parts) if d2_parts else np.zeros(0)
     return idx, d2v, dmax, dmin
+
+
+def extreme_candidates(v, cx, cy, e, band):
+    """The points that may be an extreme of the distances from ``(cx, cy)`` or lie within
+    ``band`` of one, as :func:`reference.verifier.circle_geometry.exact_extremes` selects
+    them: with ``(M, m)`` the float ``(max d2, min d2)`` and ``e`` the bound on the error
+    of a float ``d2``, the rows with ``d2 >= thr_out`` or ``d2 <= thr_in``, where
+    ``s = sqrt(max(M - e, 0)) (1 - 4u) - band (1 + 4u)``,
+    ``thr_out = max(s, 0)^2 (1 - 4u) - e``, ``t = (sqrt(m + e) + band)(1 + 4u)`` and
+    ``thr_in = t^2 (1 + 4u) + e``.
+
+    Returns ``(pos, d2, thr_in, thr_out)``, or ``None`` when a threshold is not finite.
+    Large arrays take one compiled pass (a superset by running thresholds, then this exact
+    filter); small ones the float extremes, then :func:`radial_outside`: the same rows.
+    """
+    c4 = 4 * U
+    k = kernels(v.shape[0])
+    if k is not None:
+        idx, d2, M, m = k.extreme_candidates(v, float(cx), float(cy), float(e), float(band), c4)
+    else:
+        M, _, m, _ = radial_extremes(v, cx, cy)
+    s = math.sqrt(max(M - e, 0.0)) * (1 - c4) - band * (1 + c4)
+    thr_out = max(s, 0.0) ** 2 * (1 - c4) - e
+    t = (math.sqrt(m + e) + band) * (1 + c4)
+    thr_in = t * t * (1 + c4) + e
+    if not (math.isfinite(thr_out) and math.isfinite(thr_in)):
+        return None
+    if k is None:
+        idx, d2, _, _ = radial_outside(v, cx, cy, thr_in, thr_out)
+    else:
+        keep = (d2 <= thr_in) | (d2 >= thr_out)
+        idx, d2 = idx[keep], d2[keep]
+    return idx, d2, thr_in, thr_out

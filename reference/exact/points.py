@@ -28,6 +28,7 @@ import numpy as np
 
 from reference._errors import InvalidInputError
 from reference.exact.numbers import MAX_COORDINATE, MIN_COORDINATE, U
+from reference.exact.passes import finite_range
 
 
 @dataclass(frozen=True, eq=False)
@@ -382,17 +383,23 @@ def validate_points(points, *, dim: int | tuple[int, ...] = 2, min_points: int =
     if v.ndim != 2 or v.shape[1] not in dims:
         raise InvalidInputError(
             f"{name} must have shape (n, {'|'.join(map(str, dims))}); got shape {v.shape}")
-    if not np.isfinite(v).all():  # fast path first: .all(axis=1) is ~30x slower
+    got = finite_range(v) if v.size else None  # compiled, for large arrays
+    if (got is not None and not got[0]) or (got is None and not np.isfinite(v).all()):
+        # (the fast checks first: .all(axis=1) is ~30x slower)
         finite = np.isfinite(v).all(axis=1)
         row = int(np.argmin(finite))
         raise InvalidInputError(
             f"{name}: row {row} is not finite ({', '.join(repr(float(c)) for c in v[row])}); "
             "every coordinate must be a finite number", row=row)
     if v.size:
-        a = np.abs(v)
-        big = float(a.max())
-        small = float(np.min(a, initial=np.inf, where=a > 0))
+        if got is None:
+            a = np.abs(v)
+            big = float(a.max())
+            small = float(np.min(a, initial=np.inf, where=a > 0))
+        else:
+            big, small = got[1], got[2]
         if big > MAX_COORDINATE or small < MIN_COORDINATE:
+            a = np.abs(v)
             bad = a > MAX_COORDINATE if big > MAX_COORDINATE else (a > 0) & (a < MIN_COORDINATE)
             row = int(np.argmax(bad.any(axis=1)))
             raise InvalidInputError(

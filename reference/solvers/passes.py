@@ -8,7 +8,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference.exact.passes import blocks, CHUNK, sq_dist
+from reference.exact.passes import blocks, CHUNK, kernels as _exact_kernels, sq_dist
+
+
+def _kernels(n: int):
+    """The compiled sums of :mod:`reference.solvers._kernels` for ``n`` rows, or ``None``
+    (small arrays or no numba: the numpy blocks below)."""
+    if _exact_kernels(n) is None:
+        return None
+    from reference.solvers import _kernels as k
+    return k
 
 
 def bbox(v: np.ndarray):
@@ -30,6 +39,13 @@ def kasa_sums(v, ox, oy, *, with_z: bool = True, scale: float = 1.0):
     ``arg = (i_xmin, i_xmax, i_ymin, i_ymax)``.
     """
     n = v.shape[0]
+    k = _kernels(n)
+    if k is not None:
+        acc, box, arg = k.kasa_sums(v, float(ox), float(oy), float(scale), bool(with_z))
+        arg = tuple(int(t) for t in arg)
+        box = (float(v[arg[0], 0]), float(v[arg[1], 0]), float(v[arg[2], 1]),
+               float(v[arg[3], 1]))
+        return tuple(float(t) for t in acc), box, arg
     xb, yb, zb, y2 = np.empty(CHUNK), np.empty(CHUNK), np.empty(CHUNK), np.empty(CHUNK)
     acc = np.zeros(8)
     box = [np.inf, -np.inf, np.inf, -np.inf]
@@ -43,7 +59,8 @@ def kasa_sums(v, ox, oy, *, with_z: bool = True, scale: float = 1.0):
         if scale != 1.0:
             x *= scale
             y *= scale
-        for k, arr in ((0, x), (2, y)):
+        # extremes of the original coordinates (a shifted tie may hide an ulp)
+        for k, arr in ((0, blk[:, 0]), (2, blk[:, 1])):
             i, j = int(np.argmin(arr)), int(np.argmax(arr))
             if arr[i] < box[k]:
                 box[k], arg[k] = float(arr[i]), a + i
@@ -71,6 +88,10 @@ def gn_sums(v, cx, cy):
     ``(sdx, sdy, sd, sux, suy, suxx, suxy, suyy)`` with ``u = (p - c) / |p - c|``.
     Returns ``None`` if a point coincides with the centre."""
     n = v.shape[0]
+    k = _kernels(n)
+    if k is not None:
+        acc, ok = k.gn_sums(v, float(cx), float(cy))
+        return tuple(float(t) for t in acc) if ok else None
     dxb, dyb, db, uxb, uyb = (np.empty(CHUNK) for _ in range(5))
     acc = np.zeros(8)
     for a, b in blocks(n):
@@ -97,6 +118,10 @@ def radial_stats(v, cx, cy):
     """``(sum d, d min, d max)`` of the distances about (cx, cy) (one pass, reductions
     only)."""
     n = v.shape[0]
+    k = _kernels(n)
+    if k is not None:
+        s, lo, hi = k.radial_stats(v, float(cx), float(cy))
+        return float(s), float(lo), float(hi)
     db, tb = np.empty(CHUNK), np.empty(CHUNK)
     s, lo, hi = 0.0, np.inf, -np.inf
     for a, b in blocks(n):

@@ -18,7 +18,6 @@ from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
 from itertools import combinations
-import math
 
 import numpy as np
 
@@ -201,7 +200,7 @@ def exact_extremes(ps: PointSet, C, band: float = 0.0, *, idx=None,
 
     ``idx`` restricts the computation to those points (positions refer to ``ps``).
     """
-    from reference.exact.passes import radial_extremes, radial_outside
+    from reference.exact.passes import extreme_candidates
     sel = None if idx is None else np.asarray(idx, dtype=np.intp)
     v = ps.values if sel is None else ps.values[sel]
     (cx, cy), delta = centre_floats(C)
@@ -213,16 +212,13 @@ def exact_extremes(ps: PointSet, C, band: float = 0.0, *, idx=None,
     ax = max(xmax - cx, cx - xmin, 0.0) * (1 + 4 * U)
     ay = max(ymax - cy, cy - ymin, 0.0) * (1 + 4 * U)
     e = sqdist_error_bound(ax, ay, ps.representation_error() + delta) + TINY
-    d2max, _, d2min, _ = radial_extremes(v, cx, cy)
     # a point within band of the outer circle has d >= sqrt(max) - band >= s (every
-    # rounding below taken downward), so its float d2 is >= s^2 - e; likewise inside
-    s = math.sqrt(max(d2max - e, 0.0)) * (1 - 4 * U) - band * (1 + 4 * U)
-    thr_out = max(s, 0.0) ** 2 * (1 - 4 * U) - e
-    t = (math.sqrt(d2min + e) + band) * (1 + 4 * U)
-    thr_in = t * t * (1 + 4 * U) + e
-    if not (math.isfinite(thr_out) and math.isfinite(thr_in)):
+    # rounding taken downward), so its float d2 is >= s^2 - e; likewise inside (the
+    # thresholds s, thr_out, t, thr_in are in reference.exact.passes.extreme_candidates)
+    got = extreme_candidates(v, cx, cy, e, band)
+    if got is None:
         return None
-    pos, _, _, _ = radial_outside(v, cx, cy, thr_in, thr_out)
+    pos = got[0]
     if pos.size > max_exact:
         return None
     pts = pos if sel is None else sel[pos]

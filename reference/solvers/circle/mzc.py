@@ -98,19 +98,31 @@ def _mzc_on_subset(Q, top: int = 12):
     return ranked, strip
 
 
+def _subset_d2_range(pts, C):
+    """Exact ``(max, min)`` of the squared distances of the exact points ``pts`` from ``C``."""
+    cx, cy = C
+    d2 = [(px - cx) ** 2 + (py - cy) ** 2 for px, py in pts]
+    return max(d2), min(d2)
+
+
 def _best_exact_candidate(ps: PointSet, sub, ranked):
     """The exact centre, among the float-ranked candidates, with the smallest exact width
-    on the subset: ``(width_hi, C)`` or ``None`` (all degenerate exactly)."""
+    on the subset: ``(width_hi, C)`` or ``None`` (all degenerate exactly).  Only the
+    candidates whose float width is within a relative 1e-6 of the best valid one are
+    evaluated exactly (the float widths are far more accurate than that)."""
     pts = [ps.exact(i) for i in sub]
     best = None
-    for _, ids in ranked:
+    w_first = None
+    for w_float, ids in ranked:
+        if w_first is not None and w_float > w_first * (1 + 1e-6) + 1e-15:
+            break
         C = exact_candidate_centre(pts, list(ids))
         if C is None or too_far(ps, C, 0):  # beyond the range the verifier accepts a claim
             continue
-        ext = exact_extremes(ps, C, idx=sub)
-        if ext is None:
-            continue
-        w = ext.width_bounds()[1]
+        M, m = _subset_d2_range(pts, C)
+        w = float_up(sqrt_bounds(M)[1] - sqrt_bounds(m)[0]) if M != m else 0.0
+        if w_first is None:
+            w_first = w_float
         if best is None or w < best[0]:
             best = (w, C)
     return best
@@ -167,7 +179,7 @@ def minimum_zone_circle(points, *, max_exchanges: int = 60) -> CircleResult:
     C, sub, nit, strip = _mzc_exchange(pr, sub, max_exchanges)
     if C is None:
         raise _strip_error(ps, strip)
-    res = _finish_mzc(pr, C, sub, nit)
+    res = _finish_mzc(pr, C, sub, nit, strip)
     # the verifier enumerates the subset exactly; if it finds a better centre than the
     # float ranking did, continue the exchange from there (a few rounds at most)
     for _ in range(4):
@@ -184,7 +196,7 @@ def minimum_zone_circle(points, *, max_exchanges: int = 60) -> CircleResult:
         nit += k
         if C2 is None:
             raise _strip_error(ps, strip)
-        res2 = _finish_mzc(pr, C2, sub2, nit)
+        res2 = _finish_mzc(pr, C2, sub2, nit, strip)
         if not res2.ront < res.ront:
             break
         C, res = C2, res2
@@ -204,10 +216,13 @@ def _mzc_exchange(pr: Prepared, sub, max_exchanges, start=None):
     """Exchange on the essential subset: the subset's best centre (floats ranked, the best
     few re-evaluated exactly), then the exact extremes of every point about it; the points
     that stick out join the subset.  Returns ``(C, sub, nit, strip_pair)`` with ``C`` the
-    exact centre, or ``None`` when the subset's best is a strip that holds every point."""
+    exact centre, or ``None`` when the subset's best is a strip that holds every point; when
+    ``C`` is a centre, ``strip_pair`` is instead its exact extremes on all points (or
+    ``None``), which the caller reuses."""
     ps = pr.ps
     x, y = pr.x, pr.y
     C = None
+    last = None
     nit = 0
     for nit in range(1, max_exchanges + 1):
         if start is not None:
@@ -233,14 +248,14 @@ def _mzc_exchange(pr: Prepared, sub, max_exchanges, start=None):
         ext = exact_extremes(ps, C)
         if ext is None:
             break
-        in_sub = exact_extremes(ps, C, idx=sub)
-        if in_sub is not None and (in_sub.max_d2, in_sub.min_d2) == (ext.max_d2, ext.min_d2):
+        last = (C, ext)
+        if _subset_d2_range([ps.exact(i) for i in sub], C) == (ext.max_d2, ext.min_d2):
             break
         new = {ext.i_max, ext.i_min} - set(sub)
         if not new:
             break
         sub = distinct_indices(ps, set(sub) | new)
-    return C, sub, nit, None
+    return C, sub, nit, (last[1] if last is not None and last[0] is C else None)
 
 
 def _strip_width(ps: PointSet, pair):
@@ -255,11 +270,13 @@ def _strip_width(ps: PointSet, pair):
     return float(cr.max() - cr.min())
 
 
-def _exact_zone(ps: PointSet, C):
+def _exact_zone(ps: PointSet, C, ext0=None):
     """The zone about the exact centre ``C`` as a certificate states it: the float radii
     rounded outward, and the contacts within the verifier's band (the same rule as the
-    verifier, so that a correct zone is never refuted for its contact lists)."""
-    ext0 = exact_extremes(ps, C)
+    verifier, so that a correct zone is never refuted for its contact lists).  ``ext0``:
+    the exact extremes about ``C`` when the caller has them."""
+    if ext0 is None:
+        ext0 = exact_extremes(ps, C)
     if ext0 is None:
         return None
     r_in, r_out = ext0.radii()
@@ -278,9 +295,9 @@ def _claim_radii(ps: PointSet, ext, r_in: float, r_out: float):
     return (exact_text(sqrt_bounds(ext.min_d2)[0]), exact_text(sqrt_bounds(ext.max_d2)[1]))
 
 
-def _finish_mzc(pr: Prepared, C, sub, nit):
+def _finish_mzc(pr: Prepared, C, sub, nit, ext0=None):
     ps = pr.ps
-    got = _exact_zone(ps, C)
+    got = _exact_zone(ps, C, ext0)
     if got is None:
         raise InvalidInputError("points: the minimum-zone centre is too far from the data to "
                                 "be evaluated (the points are too close to a line)")

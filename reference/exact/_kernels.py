@@ -1,0 +1,143 @@
+"""Compiled float passes (numba) behind :mod:`reference.exact.passes` and the validation.
+
+Each kernel is one loop over the rows doing the same IEEE 754 operations, in the same
+order, as the numpy code it replaces, with numba's default strict floating point (no
+fast-math flags: no reassociation, no contraction into fused multiply-adds, no
+reciprocal approximations).  So every float a kernel returns is bit-identical to the numpy
+path, and the error bounds proved for the float filters hold unchanged; the tests compare
+the two paths on random and adversarial data (``tests/test_kernels.py``).  What the loop
+saves is numpy's temporaries: one read of the data instead of five to eight array sweeps.
+
+This module imports numba at import time; :mod:`reference.exact.passes` imports it only
+when a large array is met (and works without numba).  ``cache=True`` keeps the compiled
+code beside this file, so the compile cost (about a second) is paid once per machine.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+_FLAGS = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+_jit = numba.njit(**_FLAGS)
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _d2(v, i, cx, cy):
+    """``(x - cx)^2 + (y - cy)^2`` of row ``i``: numpy's ``sq_dist`` operation by operation."""
+    dx = v[i, 0] - cx
+    dy = v[i, 1] - cy
+    return dx * dx + dy * dy
+
+
+@_jit
+def radial_extremes(v, cx, cy):
+    """``(d2max, imax, d2min, imin)``, ``d2 = (x - cx)^2 + (y - cy)^2``; first index of ties."""
+    hi, lo = -np.inf, np.inf
+    ih, il = 0, 0
+    for i in range(v.shape[0]):
+        d2 = _d2(v, i, cx, cy)
+        if d2 > hi:
+            hi, ih = d2, i
+        if d2 < lo:
+            lo, il = d2, i
+    return hi, ih, lo, il
+
+
+@_jit
+def radial_outside(v, cx, cy, lo2, hi2):
+    """Indices and ``d2`` of the rows with ``d2 <= lo2`` or ``d2 >= hi2``; max and min d2."""
+    n = v.shape[0]
+    idx = np.empty(n, np.intp)   # pages never written are never touched
+    d2s = np.empty(n, np.float64)
+    k = 0
+    hi, lo = -np.inf, np.inf
+    for i in range(n):
+        d2 = _d2(v, i, cx, cy)
+        if d2 > hi:
+            hi = d2
+        if d2 < lo:
+            lo = d2
+        if d2 <= lo2 or d2 >= hi2:
+            idx[k] = i
+            d2s[k] = d2
+            k += 1
+    return idx[:k].copy(), d2s[:k].copy(), hi, lo
+
+
+_MAG = np.uint64(0x7FFFFFFFFFFFFFFF)
+_ONE = np.uint64(1)
+
+
+@_jit
+def abs_bits_range(u):
+    """``(hi, lo)`` over the float64 bit patterns ``u`` (uint64, one per value) with the
+    sign bit cleared: ``hi`` is the largest ``|x|``'s pattern (>= ``0x7FF0...`` iff some
+    value is NaN or inf), ``lo + 1`` the smallest nonzero ``|x|``'s (``lo`` wraps to
+    ``2**64 - 1`` when every value is 0).  For non-negative floats the patterns, read as
+    unsigned integers, are in the order of the values, so these integer reductions are
+    exact (and vectorise)."""
+    hi = np.uint64(0)
+    lo = np.uint64(0xFFFFFFFFFFFFFFFF)
+    for i in range(u.shape[0]):
+        b = u[i] & _MAG
+        hi = max(hi, b)
+        lo = min(lo, b - _ONE)
+    return hi, lo
+
+
+@_jit
+def radial_extremes_blocks(v, cx, cy, chunk):
+    """:func:`radial_extremes` plus the farthest row of every block of ``chunk`` rows:
+    ``(d2max, imax, d2min, imin, block_d2, block_idx)``."""
+    n = v.shape[0]
+    nb = (n + chunk - 1) // chunk
+    bd = np.full(nb, -np.inf)
+    bi = np.zeros(nb, np.intp)
+    hi, lo = -np.inf, np.inf
+    ih, il = 0, 0
+    for i in range(n):
+        d2 = _d2(v, i, cx, cy)
+        b = i // chunk
+        if d2 > bd[b]:
+            bd[b], bi[b] = d2, i
+        if d2 > hi:
+            hi, ih = d2, i
+        if d2 < lo:
+            lo, il = d2, i
+    return hi, ih, lo, il, bd, bi
+
+
+@_jit
+def extreme_candidates(v, cx, cy, e, band, c4):
+    """One pass of :func:`reference.exact.passes.extreme_candidates`: the rows whose ``d2``
+    reaches the running outer threshold or stays below the running inner one, and the
+    final ``(d2max, d2min)``.  The thresholds are those of the two-pass filter evaluated
+    at the running extremes and loosened by a relative ``1e-9``; every operation in them
+    is monotone (rounding to nearest included), and the running max (min) never exceeds
+    (falls below) the final one, so the rows kept are a superset of the rows the final
+    thresholds select."""
+    n = v.shape[0]
+    idx = np.empty(n, np.intp)   # pages never written are never touched
+    d2s = np.empty(n, np.float64)
+    k = 0
+    hi, lo = -np.inf, np.inf
+    t_out, t_in = np.inf, -np.inf
+    for i in range(n):
+        d2 = _d2(v, i, cx, cy)
+        if d2 > hi:
+            hi = d2
+            s = np.sqrt(max(hi - e, 0.0)) * (1 - c4) - band * (1 + c4)
+            s = max(s, 0.0)
+            t_out = s * s * (1 - c4) - e
+            t_out -= abs(t_out) * 1e-9
+        if d2 < lo:
+            lo = d2
+            t = (np.sqrt(lo + e) + band) * (1 + c4)
+            t_in = t * t * (1 + c4) + e
+            t_in += abs(t_in) * 1e-9
+        if d2 >= t_out or d2 <= t_in:
+            idx[k] = i
+            d2s[k] = d2
+            k += 1
+    return idx[:k].copy(), d2s[:k].copy(), hi, lo

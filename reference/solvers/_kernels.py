@@ -1,0 +1,118 @@
+"""Compiled one-pass sums (numba) for the circle solvers' :mod:`reference.solvers.passes`.
+
+Solver code, never trusted: the sums may be reassociated (``fastmath`` reassociation,
+contraction and no-NaN/no-inf, so that the loops vectorise: the data are validated finite); each is accumulated in blocks of ``_B`` rows and
+the block sums are added, which keeps the rounding error of a sum near ``(_B + n/_B) u``
+rather than ``n u``.  Imported by :mod:`reference.solvers.passes` only for large arrays
+(the same threshold as :func:`reference.exact.passes.kernels`); ``cache=True``.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+_FLAGS = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False,
+              fastmath={"reassoc", "contract", "nsz", "nnan", "ninf"})
+_jit = numba.njit(**_FLAGS)
+
+_B = 512
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _add8(acc, s0, s1, s2, s3, s4, s5, s6, s7):
+    acc[0] += s0
+    acc[1] += s1
+    acc[2] += s2
+    acc[3] += s3
+    acc[4] += s4
+    acc[5] += s5
+    acc[6] += s6
+    acc[7] += s7
+
+
+@_jit
+def kasa_sums(v, ox, oy, scale, with_z):
+    """``(sums[8], box[4], arg[4])`` of :func:`reference.solvers.passes.kasa_sums`."""
+    n = v.shape[0]
+    acc = np.zeros(8)
+    box = np.array([np.inf, -np.inf, np.inf, -np.inf])
+    arg = np.zeros(4, np.intp)
+    for a in range(0, n, _B):
+        b = min(n, a + _B)
+        s0 = s1 = s2 = s3 = s4 = s5 = s6 = s7 = 0.0
+        for i in range(a, b):
+            x = (v[i, 0] - ox) * scale
+            y = (v[i, 1] - oy) * scale
+            s0 += x
+            s1 += y
+            s2 += x * x
+            s3 += x * y
+            s4 += y * y
+            if with_z:
+                z = x * x + y * y
+                s5 += x * z
+                s6 += y * z
+                s7 += z
+        _add8(acc, s0, s1, s2, s3, s4, s5, s6, s7)
+    for i in range(n):  # the extremes (first index of ties, as numpy's argmin/argmax)
+        x = v[i, 0]
+        y = v[i, 1]
+        if x < box[0]:
+            box[0], arg[0] = x, i
+        if x > box[1]:
+            box[1], arg[1] = x, i
+        if y < box[2]:
+            box[2], arg[2] = y, i
+        if y > box[3]:
+            box[3], arg[3] = y, i
+    return acc, box, arg
+
+
+@_jit
+def gn_sums(v, cx, cy):
+    """The 8 Gauss-Newton sums of :func:`reference.solvers.passes.gn_sums`; ``ok`` false
+    when a point coincides with the centre."""
+    n = v.shape[0]
+    acc = np.zeros(8)
+    zeros = 0
+    for a in range(0, n, _B):
+        b = min(n, a + _B)
+        s0 = s1 = s2 = s3 = s4 = s5 = s6 = s7 = 0.0
+        for i in range(a, b):
+            dx = v[i, 0] - cx
+            dy = v[i, 1] - cy
+            d = np.sqrt(dx * dx + dy * dy)
+            zeros += d == 0.0
+            ux = dx / d
+            uy = dy / d
+            s0 += dx
+            s1 += dy
+            s2 += d
+            s3 += ux
+            s4 += uy
+            s5 += ux * ux
+            s6 += ux * uy
+            s7 += uy * uy
+        _add8(acc, s0, s1, s2, s3, s4, s5, s6, s7)
+    return acc, zeros == 0
+
+
+@_jit
+def radial_stats(v, cx, cy):
+    """``(sum d, d min, d max)`` about (cx, cy)."""
+    n = v.shape[0]
+    s = 0.0
+    lo, hi = np.inf, -np.inf
+    for a in range(0, n, _B):
+        b = min(n, a + _B)
+        t = 0.0
+        for i in range(a, b):
+            dx = v[i, 0] - cx
+            dy = v[i, 1] - cy
+            d = np.sqrt(dx * dx + dy * dy)
+            t += d
+            lo = min(lo, d)
+            hi = max(hi, d)
+        s += t
+    return s, lo, hi

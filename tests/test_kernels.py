@@ -1,0 +1,129 @@
+"""The compiled float passes (numba) against the numpy blocks they replace.
+
+The trusted kernels (:mod:`reference.exact._kernels`) must return bit-identical floats and
+the same indices as the numpy path, since the float filters' error bounds are proved for
+those operations; the solver kernels (:mod:`reference.solvers._kernels`) only need to agree
+to rounding.  Arrays are just above :data:`reference.exact.passes.JIT_MIN_ROWS` so the
+kernels run; the numpy path is forced by raising the threshold.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+from reference.exact import passes
+from reference.exact.points import PointSet, validate_points
+from reference.verifier.circle_geometry import exact_extremes
+
+pytest.importorskip("numba")
+
+N = passes.JIT_MIN_ROWS + 1234
+
+
+def _numpy_path(monkeypatch):
+    monkeypatch.setattr(passes, "JIT_MIN_ROWS", 1 << 62)
+
+
+def _ring(n, seed, offset=(250.0, -40.0)):
+    rng = np.random.default_rng(seed)
+    t = rng.uniform(0, 2 * np.pi, n)
+    r = 10 + 1e-3 * np.cos(5 * t) + rng.normal(0, 2e-4, n)
+    return np.column_stack([offset[0] + r * np.cos(t), offset[1] + r * np.sin(t)])
+
+
+def _cases():
+    ring = _ring(N, 0)
+    by_radius = ring[np.argsort(np.hypot(ring[:, 0] - 250.0, ring[:, 1] + 40.0))]
+    lattice = np.array([[i % 7, (i // 7) % 5] for i in range(N)], dtype=float)  # ties
+    return {"ring": ring, "sorted by radius": by_radius, "lattice ties": lattice,
+            "reversed": by_radius[::-1].copy()}
+
+
+@pytest.mark.parametrize("name", sorted(_cases()))
+def test_trusted_kernels_are_bit_identical(name, monkeypatch):
+    v = _cases()[name]
+    c = (250.0 + 1e-3, -40.0 - 2e-3) if name != "lattice ties" else (3.0, 2.0)
+    got = [passes.radial_extremes(v, *c), passes.radial_outside(v, *c, 99.99, 100.01)]
+    far_k = []
+    got.append(passes.radial_extremes(v, *c, block_maxima=far_k))
+    cand = [passes.extreme_candidates(v, *c, 1e-12, band) for band in (0.0, 1e-4, 1.0)]
+    _numpy_path(monkeypatch)
+    want = [passes.radial_extremes(v, *c), passes.radial_outside(v, *c, 99.99, 100.01)]
+    far_n = []
+    want.append(passes.radial_extremes(v, *c, block_maxima=far_n))
+    assert got[0] == want[0] and got[2] == want[2] and far_k == far_n
+    for a, b in zip(got[1], want[1]):
+        assert np.array_equal(a, b)
+    for band, k in zip((0.0, 1e-4, 1.0), cand):
+        w = passes.extreme_candidates(v, *c, 1e-12, band)
+        assert np.array_equal(k[0], w[0]) and np.array_equal(k[1], w[1]), band
+        assert k[2:] == w[2:]
+
+
+def test_validation_kernel_matches_numpy(monkeypatch):
+    rng = np.random.default_rng(1)
+    v = rng.normal(size=(N, 3)) * 1e3
+    v[17, 2] = 0.0
+    v[99, 0] = -3e-140
+    fast = passes.finite_range(v)
+    assert fast == (True, float(np.abs(v).max()), 3e-140)
+    assert passes.finite_range(np.zeros((N, 2))) == (True, 0.0, np.inf)
+    for bad in (np.nan, np.inf, -np.inf):
+        w = v.copy()
+        w[N - 5, 1] = bad
+        assert passes.finite_range(w)[0] is False
+        with pytest.raises(ValueError, match=f"row {N - 5} is not finite"):
+            validate_points(w, dim=3)
+    w = v.copy()
+    w[7, 0] = 1e-151
+    with pytest.raises(ValueError, match="row 7 has a coordinate of magnitude 1e-151"):
+        validate_points(w, dim=3)
+    w[7, 0] = -2e150
+    with pytest.raises(ValueError, match="row 7 has a coordinate of magnitude 2e"):
+        validate_points(w, dim=3)
+
+
+def test_exact_extremes_on_decimal_text_large():
+    # decimal text: the floats are not the data; the kernel path must still find the exact
+    # extremes (checked against every point in rationals)
+    rng = np.random.default_rng(2)
+    k = np.round(rng.normal(0, 1, (N, 2)) * 1e4).astype(int)
+    text = tuple((f"{a / 10000:.4f}", f"{b / 10000:.4f}") for a, b in k)
+    ps = validate_points(text, dim=2)
+    C = (Fraction(1, 3), Fraction(-2, 7))
+    ext = exact_extremes(ps, C, 1e-6)
+    d2 = [(Fraction(int(a), 10000) - C[0]) ** 2 + (Fraction(int(b), 10000) - C[1]) ** 2
+          for a, b in k]
+    assert ext.max_d2 == max(d2) and ext.min_d2 == min(d2)
+    assert d2[ext.i_max] == max(d2) and d2[ext.i_min] == min(d2)
+
+
+def test_solver_kernels_agree_to_rounding(monkeypatch):
+    from reference.solvers import passes as sp
+    v = _ring(N, 3)
+    got = (sp.kasa_sums(v, *v[0]), sp.gn_sums(v, 250.0, -40.0), sp.radial_stats(v, 250.0, -40.0))
+    _numpy_path(monkeypatch)
+    want = (sp.kasa_sums(v, *v[0]), sp.gn_sums(v, 250.0, -40.0), sp.radial_stats(v, 250.0, -40.0))
+    np.testing.assert_allclose(got[0][0], want[0][0], rtol=1e-11, atol=1e-9)
+    assert got[0][1:] == want[0][1:]  # box and arg exactly
+    np.testing.assert_allclose(got[1], want[1], rtol=1e-11, atol=1e-6)
+    np.testing.assert_allclose(got[2], want[2], rtol=1e-13)
+    assert sp.gn_sums(np.vstack([v, [[1.0, 2.0]]]), 1.0, 2.0) is None
+
+
+def test_large_circle_references_certify_and_agree_with_numpy(monkeypatch):
+    import reference
+    v = _ring(N, 4)
+    got = [f(v) for f in (reference.minimum_zone_circle, reference.minimum_circumscribed_circle)]
+    ps = PointSet(v)
+    _numpy_path(monkeypatch)
+    for g in got:
+        assert g.certified
+        assert reference.verify(g.certificate, ps).certified
+    want = [f(v) for f in (reference.minimum_zone_circle, reference.minimum_circumscribed_circle)]
+    for g, w in zip(got, want):
+        assert (g.center_exact, g.r_inner, g.r_outer, g.contacts) == \
+            (w.center_exact, w.r_inner, w.r_outer, w.contacts)
