@@ -98,7 +98,7 @@ def _on_dask(client, paths, feature, table):
             return fut
 
         first = [f for f in (submit() for _ in range(window)) if f is not None]
-        queue = as_completed(first)
+        queue = as_completed(first, loop=client.loop)
         try:
             for fut in queue:
                 result = fut.result()

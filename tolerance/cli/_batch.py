@@ -13,6 +13,7 @@ import sys
 
 from ._element import _positive_int  # 1 to 1000
 from ._main import EXIT_OK
+from ._progress import progress_bar
 
 __all__ = ["register"]
 
@@ -119,13 +120,6 @@ def _client(args):
                                 f"{exc}") from None
 
 
-def _progress_bar(args, total):
-    show = args.progress if args.progress is not None else sys.stderr.isatty()
-    from tqdm import tqdm
-    return tqdm(total=total, disable=not show, file=sys.stderr, unit="file",
-                desc="tolerance batch", dynamic_ncols=True, smoothing=0.05)
-
-
 def _run(args) -> int:
     from ..batch import ResultsFile, expand_inputs, file_sha256, read_results, summary_csv
     from ..batch._run import iter_lines
@@ -169,7 +163,8 @@ def _run(args) -> int:
             lines = iter_lines(todo, feature, auto=auto,
                                jobs=1 if client is not None else (args.jobs or 1),
                                client=client)
-            bar = _progress_bar(args, len(todo))
+            bar = progress_bar(len(todo), desc="tolerance batch", unit="file",
+                               enabled=args.progress)
             failed = 0
             try:
                 for _, path, code, line in lines:

@@ -18,6 +18,7 @@ from ..fitters import ga_circle, pso_circle
 from ..io import UsageError
 from ..report import fixed_point, json_safe
 from ._args import seed_int
+from ._progress import generations_progress
 
 __all__ = ["add_fitter_arguments", "check_fitter_options", "run_fitters", "format_fitters",
            "plot_histories", "PLOT_FORMATS"]
@@ -123,7 +124,8 @@ def run_fitters(args, points, mzc_result, outputs=None) -> dict | None:
     out, results = {}, {}
     for name in names:
         label, func = _FITTERS[name]
-        res = func(values, seed=seed)
+        with generations_progress(f"{label} generations") as progress:  # on a terminal
+            res = func(values, seed=seed, progress=progress)
         results[label] = res
         # the width re-evaluated at the reported centre, on the input points as given,
         # rounded up (a float evaluation could come out below the certified minimum)

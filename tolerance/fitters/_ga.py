@@ -12,7 +12,7 @@ __all__ = ["ga_circle"]
 
 def ga_circle(points, *, seed=None, rng=None, pop_size: int = 30, pcrossover: float = 0.35,
               pmutation: float = 0.06, generations: int = 20, k: float | None = None,
-              start=None):
+              start=None, progress=None):
     """Minimum-zone circularity by the genetic algorithm of Cui, Che and Ye (seed 002).
 
     The chromosome is the centre offset ``v = [da, db]`` from the least-squares centre
@@ -52,6 +52,9 @@ def ga_circle(points, *, seed=None, rng=None, pop_size: int = 30, pcrossover: fl
         The centre the chromosomes are offsets from; default the least-squares centre
         (Gauss-Newton).  The paper's own start was that centre rounded to four decimals,
         ``(0.0356, -0.0536)`` on the Jywe data (see docs/fitters.md).
+    progress : callable, optional
+        Called as ``progress(g, generations)`` after generation ``g = 1, ...``; it does
+        not change the result (``tolerance circle --fitters`` draws a bar with it).
 
     Returns
     -------
@@ -79,6 +82,9 @@ def ga_circle(points, *, seed=None, rng=None, pop_size: int = 30, pcrossover: fl
     True
     >>> ga_circle(pts, seed=1) == res     # reproducible from the seed
     True
+    >>> seen = []
+    >>> ga_circle(pts, seed=1, progress=lambda g, n: seen.append(g)) == res, seen[-1]
+    (True, 20)
     """
     pop_size = check_positive_int("pop_size", pop_size, 2)
     generations = check_positive_int("generations", generations, 0)
@@ -125,6 +131,8 @@ def ga_circle(points, *, seed=None, rng=None, pop_size: int = 30, pcrossover: fl
         if G[i] < best_G:
             best, best_G = pop[i].copy(), float(G[i])
         history.append(best_G)
+        if progress is not None:
+            progress(len(history) - 1, generations)
 
     options = dict(pop_size=pop_size, pcrossover=pcrossover, pmutation=pmutation,
                    generations=generations, k=float(k))

@@ -29,7 +29,7 @@ def check_pso_options(opts: dict) -> dict:
 
 def adaptive_pso(F, dim, gen, *, n_particles, generations, c1, c2, w_ini, w_e, w_s, eps1,
                  eps2, k_mut, sigma_d, f_d, lower=-1.0, upper=1.0, project=None,
-                 local=None, local_cost=0, record=None):
+                 local=None, local_cost=0, record=None, progress=None):
     """Minimise ``F`` (vectorised over rows) with the adaptive PSO of seed 000.
 
     Velocity and position updates (eqs. 9-10) with ``c1 = c2 = 2`` and uniform ``r1, r2``;
@@ -51,6 +51,7 @@ def adaptive_pso(F, dim, gen, *, n_particles, generations, c1, c2, w_ini, w_e, w
     best objective after each generation (index 0: the initial swarm) and ``trace`` a
     dict: ``"steps"`` the (inertia, sigma, mutation probability) of every generation,
     ``"record"`` the values of ``record(gbest)`` after each generation when given.
+    ``progress(g, generations)``, when given, is called after generation ``g = 1, ...``.
     """
     span = upper - lower
     vmax = span
@@ -106,6 +107,8 @@ def adaptive_pso(F, dim, gen, *, n_particles, generations, c1, c2, w_ini, w_e, w
         history.append(gf)
         if record is not None:
             recorded.append(record(gbest))
+        if progress is not None:
+            progress(len(history) - 1, generations)
     return gbest, gf, history, evaluations, {"steps": steps, "record": recorded}
 
 
@@ -117,7 +120,7 @@ def _aggregation(f: np.ndarray, eps2: float) -> float:
 
 
 def pso_circle(points, *, seed=None, rng=None, k: float | None = None, start=None,
-               **options):
+               progress=None, **options):
     """Minimum-zone circularity by the adaptive PSO of seed 000, in two dimensions.
 
     The same optimiser as :func:`bp_pso_ellipse` (40 particles, 280 generations,
@@ -138,6 +141,9 @@ def pso_circle(points, *, seed=None, rng=None, k: float | None = None, start=Non
         Half-width of the search box around the LS centre (data units).
     start : (float, float), optional
         Centre of the search box; default the least-squares centre.
+    progress : callable, optional
+        Called as ``progress(g, generations)`` after generation ``g = 1, ...``; it does
+        not change the result.
     **options
         Any of ``n_particles, generations, c1, c2, w_ini, w_e, w_s, eps1, eps2, k_mut,
         sigma_d, f_d`` (defaults in ``PSO_DEFAULTS``).
@@ -170,7 +176,7 @@ def pso_circle(points, *, seed=None, rng=None, k: float | None = None, start=Non
         k = prob.width_start if prob.width_start > 0 else 1.0
     k = check_real("k", k, low=0)
     best, _, hist, evaluations, _ = adaptive_pso(
-        lambda x: prob.widths(k * x) / k, 2, gen, **opts)
+        lambda x: prob.widths(k * x) / k, 2, gen, **opts, progress=progress)
     return prob.result("PSO", k * best, history=[h * k for h in hist],
                        evaluations=evaluations, seed=used_seed,
                        options={**opts, "k": float(k)})
