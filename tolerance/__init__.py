@@ -24,13 +24,7 @@ Subpackages and modules
     tolerance.testing: data generators, hypothesis strategies and assert_* helpers
 """
 
-from reference import (Certificate, InvalidInputError, PointSet, ToleranceError, Verdict,
-                       Verification, least_squares_circle, maximum_inscribed_circle,
-                       minimum_circumscribed_circle, minimum_zone_circle, validate_points,
-                       verify)
-
-from .io import LoadedPoints, PlaneProjection, example_names, load_example, read_points
-from .report import CircleReport, circle_report, to_html, to_json, to_text
+import importlib
 
 __version__ = "0.1.0"
 
@@ -43,3 +37,22 @@ __all__ = [
     "read_points", "load_example", "example_names", "LoadedPoints", "PlaneProjection",
     "circle_report", "CircleReport", "to_json", "to_text", "to_html",
 ]
+
+# The names above are imported on first use (PEP 562): ``tolerance --version`` and
+# ``--help`` need none of them, and numpy, scipy and the solvers cost ~0.2 s to import.
+_FROM = {name: "reference" for name in __all__[1:13]}
+_FROM.update({name: "tolerance.io" for name in __all__[13:18]})
+_FROM.update({name: "tolerance.report" for name in __all__[18:]})
+
+
+def __getattr__(name):
+    module = _FROM.get(name)
+    if module is None:
+        raise AttributeError(f"module 'tolerance' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value  # once imported, a plain attribute
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

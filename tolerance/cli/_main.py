@@ -26,10 +26,6 @@ import argparse
 import importlib
 import sys
 
-from reference import ToleranceError
-
-from ..io import UsageError
-
 __all__ = ["main", "build_parser", "EXIT_OK", "EXIT_USAGE", "EXIT_INVALID_INPUT",
            "EXIT_NOT_CERTIFIED", "EXIT_OUT_OF_TOLERANCE"]
 
@@ -51,6 +47,31 @@ _SUBCOMMAND_MODULES = (
     "tolerance.cli._batch",
 )
 
+# name -> (module, one-line help) of every subcommand: the parser of a run imports only the
+# module of the subcommand run, and ``tolerance --help`` / ``--version`` import none (a
+# module of _SUBCOMMAND_MODULES missing here is imported for every run, as before);
+# tests/test_io_cli.py checks this table against the modules' own parsers
+_COMMANDS = {
+    "circle": ("tolerance.cli._circle",
+               "roundness: LSC, MZC, MCC and MIC reference circles, certified"),
+    "verify": ("tolerance.cli._verify",
+               "re-check certificates against the data (exit 0 only if certified)"),
+    "ellipse": ("tolerance.cli._ellipse", "ellipse (conic) fits by named criteria"),
+    "drill": ("tolerance.cli._drill", "micro-drill diameter and rounded corners"),
+    "line": ("tolerance.cli._line", "straightness: LS and MZ reference lines, certified"),
+    "plane": ("tolerance.cli._plane", "flatness: LS and MZ reference planes, certified"),
+    "sphere": ("tolerance.cli._element",
+               "sphericity: LS, MZ, MC and MI spheres, MZ, MC and MI certified"),
+    "cylinder": ("tolerance.cli._element",
+                 "cylindricity: LS, MZ and MC cylinders, MZ and MC as proved brackets"),
+    "cone": ("tolerance.cli._element",
+             "conicity: the LS cone (NIST's parametrisation; no certificate)"),
+    "conformance": ("tolerance.cli._conformance",
+                    "generate test data with known answers; grade a program's results"),
+    "batch": ("tolerance.cli._batch", "many files, one feature: JSON lines, a summary CSV; "
+                                      "resumable, parallel (local processes or dask)"),
+}
+
 _EPILOG = """exit codes: 0 success; 2 usage error; 3 invalid input (one line on stderr);
 4 a certificate that is not certified; 5 out of tolerance (circle --tolerance: nonconformance
 proved, ISO 14253-1)
@@ -66,6 +87,36 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The parser of every subcommand (imports every subcommand module).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+
+    Examples
+    --------
+    >>> build_parser().prog
+    'tolerance'
+    """
+    return _build(_SUBCOMMAND_MODULES)
+
+
+def _parser_for(argv) -> argparse.ArgumentParser:
+    """The parser ``argv`` needs: only its subcommand's module when it starts with a known
+    subcommand, none when it names none (``--help``, ``--version``: the subcommands are
+    listed from ``_COMMANDS``), every module otherwise (an unknown name's message lists
+    them all)."""
+    modules = {m for m, _ in _COMMANDS.values()}
+    if not set(_SUBCOMMAND_MODULES) <= modules:
+        return build_parser()
+    if argv and argv[0] in _COMMANDS:
+        return _build((_COMMANDS[argv[0]][0],))
+    if not any(a == "--" or not a.startswith("-") for a in argv):
+        return _build(())
+    return build_parser()
+
+
+def _build(modules) -> argparse.ArgumentParser:
     parser = _Parser(prog="tolerance",
                      description="Form tolerances from measured points, with certified "
                                  "minimum-zone references.",
@@ -74,8 +125,11 @@ def build_parser() -> argparse.ArgumentParser:
     from .. import __version__
     parser.add_argument("--version", action="version", version=f"tolerance {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name in _SUBCOMMAND_MODULES:
+    for name in modules:
         importlib.import_module(name).register(sub)
+    if not modules:  # names and one-line helps only, for the top-level --help
+        for name, (_, text) in _COMMANDS.items():
+            sub.add_parser(name, help=text)
     return parser
 
 
@@ -89,11 +143,15 @@ def main(argv=None) -> int:
     ...
     SystemExit: 0
     """
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = _parser_for(argv)
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help(sys.stderr)
         return EXIT_USAGE
+    from reference import ToleranceError
+
+    from ..io import UsageError
     try:
         return int(args.func(args))
     except UsageError as exc:  # a conflict between options (two outputs on one file, ...)
