@@ -46,6 +46,16 @@ def nice_step(x: float) -> float:
     return 10.0 ** (e + 1)  # pragma: no cover - the loop ends at 10 * 10**e
 
 
+def _nice_top(x: float) -> float:
+    """The axis top: the smallest of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 times a power of
+    ten that is ``>= x``."""
+    e = math.floor(math.log10(x))
+    for m in (1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10):
+        if m * 10.0 ** e >= x * (1 - 1e-12):
+            return float(f"{m * 10.0 ** e:.3g}")
+    return 10.0 ** (e + 1)  # pragma: no cover
+
+
 @dataclass(frozen=True)
 class PolarGeometry:
     """The polar plot in plot coordinates (plot radius 1, y up).
@@ -287,7 +297,7 @@ def harmonics_svg(report, width_mm: float = 92.0, height_mm: float = 46.0) -> st
         return None
     factor = float(report.form_factor)
     amps = np.asarray(h.amplitudes) * factor
-    top = nice_step(float(amps.max()) if amps.max() > 0 else 1.0)
+    top = _nice_top(float(amps.max()) if amps.max() > 0 else 1.0)
     left, bottom, right, topm = 11.0, 7.0, 2.0, 3.0
     W, H = width_mm - left - right, height_mm - bottom - topm
     n = len(h.orders)
