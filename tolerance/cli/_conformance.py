@@ -27,6 +27,12 @@ orientation, size, form), rounding-aware (a value printed with k decimals is all
 unit of its last digit), against --mpe (default 1e-9 of each case's size; orientation in
 radians).  --html FILE writes the conformance report (an existing file only with --force).
 
+selfcheck: recompute every minimum-zone and minimum-circumscribed reference of a suite by
+our exact solvers (verdict of the verifier) and by a second route, convex programs in cvxpy
+solved by Clarabel (needs pip install "tolerance[solvers]"); per case the agreement
+relative to the size (agrees: within 1e-9), or why the convex route did not converge.
+Exit 4 when a converged case disagrees or a certificate is not certified.
+
 exit codes: 0 success (grade: every case of every program passed); 2 usage error; 3 invalid
 input (a suite file that differs from its manifest, a results file that cannot be read, an
 --out that is not an empty folder, an --html file that exists without --force); 4 grade: at
@@ -89,6 +95,12 @@ def register(subparsers) -> None:
                    "or 'size=1e-6,form=2e-6,position=...,orientation=...'")
     r.add_argument("--json", action="store_true", help="print the grades as JSON")
     r.set_defaults(func=_grade, _parser=r)
+    c = sub.add_parser("selfcheck", help="recompute a suite's MZ and MC references by our "
+                       "exact solvers and by cvxpy + Clarabel", description=_HELP,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    c.add_argument("suite", help="the folder written by 'conformance generate'")
+    c.add_argument("--json", action="store_true", help="print the agreement per case as JSON")
+    c.set_defaults(func=_selfcheck, _parser=c)
     p.set_defaults(func=_no_action, _parser=p)
 
 
@@ -200,3 +212,32 @@ def _print_grades(report) -> None:
     n = len(report["grades"])
     failed = sum(not g.passed for g in report["grades"].values())
     print(f"{n - failed} of {n} cases passed")
+
+
+def _selfcheck(args) -> int:
+    from conformance._selfcheck import AGREEMENT, selfcheck
+    from tolerance.io import UsageError
+
+    try:
+        rows = selfcheck(args.suite)
+    except ImportError as exc:
+        raise UsageError(f"selfcheck: {exc}") from None
+    bad = [r for r in rows if r.agrees is False or r.verdict != "certified"]
+    if args.json:
+        doc = {"schema": "tolerance.conformance-selfcheck/1", "suite": args.suite,
+               "agreement_limit": AGREEMENT, "passed": not bad,
+               "cases": [vars(r) for r in rows]}
+        sys.stdout.write(json.dumps(doc, indent=1) + "\n")
+    else:
+        for r in rows:
+            conv = (f"convex {r.convex!r} agreement {r.agreement:.2g} x size "
+                    f"{'agrees' if r.agrees else 'DISAGREES'}" if r.converged
+                    else f"convex route did not converge: {r.message}")
+            print(f"{r.case}: reference {r.reference!r}, exact {r.exact!r} ({r.verdict}); "
+                  f"{conv}")
+        n_conv = sum(r.converged for r in rows)
+        worst = max((r.agreement for r in rows if r.converged), default=0.0)
+        print(f"{len(rows)} MZ/MC cases: {n_conv} converged, worst agreement {worst:.2g} x "
+              f"size (limit {AGREEMENT:g}); {len(rows) - n_conv} did not converge; "
+              f"{sum(r.verdict == 'certified' for r in rows)} certified")
+    return EXIT_NOT_CERTIFIED if bad else EXIT_OK
