@@ -46,6 +46,7 @@ import numpy as np
 
 from reference import InvalidInputError, PointSet
 
+from . import _fast
 from ._text import _Fail, _parse_text
 
 __all__ = ["read_points", "load_example", "example_names", "LoadedPoints", "PlaneProjection"]
@@ -204,6 +205,12 @@ class LoadedPoints(PointSet):
     dropped_column: str | None = None
     metadata: Mapping[str, Any] = field(default_factory=dict, repr=False)
 
+    def _sha256(self) -> str:
+        # a large CSV's text hash was computed on its bytes while reading (the same digest:
+        # tests/test_io_fast.py compares it with PointSet's over the materialised text)
+        got = getattr(self.text, "points_sha256", None)
+        return got if got else super()._sha256()
+
 
 def read_points(source, *, dim: int | None = None) -> LoadedPoints:
     """Read points from a file, ``"-"`` (stdin) or a binary/text file-like object.
@@ -252,7 +259,13 @@ def read_points(source, *, dim: int | None = None) -> LoadedPoints:
         if suffix == ".npy" or data.startswith(_NPY_MAGIC):
             fmt, values, text, notes = "npy", *_parse_npy(data)
         else:
-            fmt, values, text, notes = _parse_text(data, ds=(suffix == ".ds"))
+            got = None
+            if len(data) >= _fast.MIN_BYTES:  # plain decimal CSV: floats parsed in C
+                path = os.fspath(source) if isinstance(source, (str, os.PathLike)) else None
+                got = _fast.parse_fast(data, ds=(suffix == ".ds"),
+                                       path=None if path == "-" else path)
+            fmt, values, text, notes = got or _parse_text(data, ds=(suffix == ".ds"))
+        del data  # a regular file's rows are re-read from it, guarded by block digests
         values, text, more, projection, dropped = _reduce(values, text, dim)
     except _Fail as exc:
         where = f"{name}: line {exc.line}: " if exc.line is not None else f"{name}: "
@@ -394,10 +407,12 @@ def _reduce(values, text, dim):
     constant = []
     for j in range(3):
         col = values[:, j]
-        if text is not None:
-            same = len({Decimal(row[j]) for row in text}) == 1
-        else:
-            same = bool(np.all(col == col[0]))
+        # equal decimals have equal floats: the text is looked at only when the floats agree
+        same = bool(np.all(col == col[0]))
+        if same and text is not None:
+            cells = text.column(j) if isinstance(text, _fast.DecimalRows) else (
+                row[j] for row in text)
+            same = len({Decimal(c) for c in cells}) == 1
         if same:
             constant.append(j)
     if len(constant) >= 2:
@@ -411,7 +426,10 @@ def _reduce(values, text, dim):
         const = text[0][j] if text is not None else repr(float(values[0, j]))
         note = (f"the {_AXES[j]} column is constant ({_AXES[j]} = {const}): dropped; "
                 f"the points are read as {kept}")
-        new_text = tuple((row[keep[0]], row[keep[1]]) for row in text) if text is not None else None
+        if isinstance(text, _fast.DecimalRows):
+            new_text = text.select(keep)
+        else:
+            new_text = tuple((row[keep[0]], row[keep[1]]) for row in text) if text is not None else None
         return (np.ascontiguousarray(values[:, keep]), new_text, (note,), None, _AXES[j])
     try:
         proj, st = _project(values)

@@ -1,0 +1,485 @@
+"""Fast reading of plain decimal CSV: the floats from pyarrow's CSV reader, the decimal text
+kept as byte offsets and recovered row by row when asked for (docs/cli.md, "Input files").
+
+Internal to :func:`tolerance.read_points`.  :func:`parse_fast` accepts only files it can
+read with the same result as :func:`tolerance.io._text._parse_text` (the reference
+implementation of the format) and returns ``None`` for every other file, which then goes
+through ``_parse_text``: its messages (with line numbers) are the only error messages.
+
+What is accepted
+    After an optional byte-order mark, optional blank lines and an optional header line
+    (the same rules as ``_parse_text``), a body of lines of at most ``MAX_LINE`` bytes made
+    of the bytes ``0-9 . + - , ; space tab CR LF`` only (CR only before LF), with ``,`` or
+    ``;`` between cells: plain decimals (no exponent, no quotes, no comments).  Such a cell
+    has at most ``MAX_LINE`` characters, so its value is inside the supported magnitudes
+    (``1e-99 <= |x| < 1e100`` or zero) and no cell limit of ``_parse_text`` can apply.
+Why the floats are right
+    Arrow's CSV reader converts with the fast_float algorithm (Lemire, *Number parsing at
+    a gigabyte per second*, Software: Practice and Experience 51 (2021)), which returns the
+    correctly rounded (round half to even) double, the same value as Python's ``float``;
+    ``tests/test_io_fast.py`` checks that on hard cases near halfway points.  It refuses
+    every cell that is not ``[+-]?(digits[.digits]|.digits)`` once letters are excluded.
+Why the text is right
+    The cells of row ``i`` are cut from its line (``starts[i]`` to the next LF) and
+    stripped, exactly as ``_parse_text`` cuts them.  For a regular file the bytes are not
+    kept: the SHA-256 of every ``BLOCK``-byte block is, and a recovered line is taken from
+    blocks whose digest is checked again, so the text is the text that was read or an
+    error says that the file changed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+from collections import OrderedDict
+from collections.abc import Sequence
+
+import numpy as np
+
+from reference import InvalidInputError
+
+from ._text import _INTEGER, _NONFINITE, _cell_text, _is_number, _refuse_foreign_digits, \
+    _Fail, _split, _split_auto
+
+__all__ = ["DecimalRows", "parse_fast", "MIN_BYTES", "MAX_LINE", "BLOCK"]
+
+#: files smaller than this are read by ``_parse_text`` (importing pyarrow costs more)
+MIN_BYTES = 1 << 20
+#: longest body line (bytes, CR included) of the fast path
+MAX_LINE = 100
+#: block size of the digests that guard the re-reading of a regular file
+BLOCK = 1 << 16
+# chunk of the vectorised passes over the body (bounded temporaries)
+_CHUNK = 1 << 22
+
+_BOM = b"\xef\xbb\xbf"
+_ALLOWED = b"0123456789.+-,; \t\r\n"
+_CANON = bytes.maketrans(b";", b",")
+_NEWLINES = re.compile(rb"\n{2,}")
+# characters str.splitlines() breaks lines at, other than LF (a header line with one of
+# them is left to _parse_text)
+_OTHER_BREAKS = "\r\x0b\x0c\x1c\x1d\x1e\x85\u2028\u2029"
+
+
+class DecimalRows(Sequence):
+    """The decimal text of every point of a file: ``rows[i]`` is the tuple of the cells of
+    point ``i`` as written (stripped), cut from the file's bytes when asked for.
+
+    A :class:`collections.abc.Sequence` of tuples of str, equal to the tuple of tuples
+    ``_parse_text`` builds, so :class:`reference.PointSet` uses it as its ``text``.
+
+    Parameters
+    ----------
+    starts : ndarray of int64
+        Byte offset of the first byte of every row's line.
+    ncols : int
+        Cells per line.
+    sep : bytes
+        ``b","`` or ``b";"``.
+    data : bytes, optional
+        The file's bytes (kept for standard input and streams).
+    path : str, optional
+        A regular file to re-read rows from, guarded by ``digests``.
+    digests : list of bytes, optional
+        SHA-256 of every ``BLOCK``-byte block of the file.
+    size : int, optional
+        The file's size in bytes.
+    cols : tuple of int, optional
+        The columns kept (a dropped constant column), all by default.
+    points_sha256 : str, optional
+        :meth:`reference.PointSet.sha256` of this text, computed from the bytes.
+    exponent : int, optional
+        The smallest decimal exponent of a cell (``-3`` for ``"1.250"``).
+
+    Examples
+    --------
+    >>> rows = DecimalRows(np.array([0, 8]), 2, b",", data=b"1.5, -2\\n0;3,4.25\\n")
+    >>> len(rows), rows[1], rows[-1] == ("0;3", "4.25")
+    (2, ('0;3', '4.25'), True)
+    >>> rows == (("1.5", "-2"), ("0;3", "4.25"))
+    True
+    """
+
+    def __init__(self, starts, ncols, sep, *, data=None, path=None, digests=None, size=None,
+                 cols=None, points_sha256=None, exponent=None):
+        self._starts = starts
+        self._ncols = int(ncols)
+        self._sep = sep.decode("ascii")
+        self._data = data
+        self._path = path
+        self._digests = digests
+        self._size = len(data) if data is not None else size
+        self._cols = tuple(cols) if cols is not None else None
+        self.points_sha256 = points_sha256
+        self.exponent = exponent
+        self._blocks = OrderedDict()
+
+    def __len__(self) -> int:
+        return int(self._starts.shape[0])
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return tuple(self[k] for k in range(*i.indices(len(self))))
+        n = len(self)
+        i = int(i)
+        if i < 0:
+            i += n
+        if not 0 <= i < n:
+            raise IndexError(f"row {i} out of range for {n} rows")
+        cells = [c.strip() for c in self._line(int(self._starts[i]), i).split(self._sep)]
+        if self._cols is not None:
+            return tuple(cells[j] for j in self._cols)
+        return tuple(cells)
+
+    def __iter__(self):
+        for i in range(len(self)):
+            yield self[i]
+
+    def __eq__(self, other):
+        if isinstance(other, (DecimalRows, tuple, list)):
+            return len(self) == len(other) and all(a == tuple(b) for a, b in zip(self, other))
+        return NotImplemented
+
+    __hash__ = None
+
+    def __repr__(self) -> str:
+        return f"DecimalRows({len(self)} rows of {len(self._cols or range(self._ncols))} cells)"
+
+    def exponent_rows(self):
+        """Indices of the rows with a cell in exponent notation: none (the fast path reads
+        plain decimals only).
+
+        Returns
+        -------
+        tuple of int
+
+        Examples
+        --------
+        >>> DecimalRows(np.array([0]), 1, b",", data=b"1\\n").exponent_rows()
+        ()
+        """
+        return ()
+
+    def select(self, cols) -> "DecimalRows":
+        """The same rows with only the columns ``cols`` (in that order).
+
+        Parameters
+        ----------
+        cols : sequence of int
+
+        Returns
+        -------
+        DecimalRows
+
+        Examples
+        --------
+        >>> DecimalRows(np.array([0]), 3, b",", data=b"1,2,3\\n").select((0, 2))[0]
+        ('1', '3')
+        """
+        base = self._cols if self._cols is not None else tuple(range(self._ncols))
+        new = DecimalRows(self._starts, self._ncols, self._sep.encode(), data=self._data,
+                          path=self._path, digests=self._digests, size=self._size,
+                          cols=tuple(base[j] for j in cols))
+        new._blocks = self._blocks
+        return new
+
+    def column(self, j: int) -> list[str]:
+        """Every cell of column ``j`` (of the columns kept), in row order.
+
+        Parameters
+        ----------
+        j : int
+
+        Returns
+        -------
+        list of str
+
+        Examples
+        --------
+        >>> DecimalRows(np.array([0, 4]), 2, b",", data=b"1,2\\n3,4\\n").column(1)
+        ['2', '4']
+        """
+        return [row[j] for row in self]
+
+    # ------------------------------------------------------------------ the bytes of a line
+    def _line(self, s: int, i: int) -> str:
+        if self._data is not None:
+            e = self._data.find(b"\n", s)
+            raw = self._data[s:e if e >= 0 else len(self._data)]
+        else:
+            raw = self._from_file(s, i)
+        return raw.decode("ascii")
+
+    def _from_file(self, s: int, i: int) -> bytes:
+        stop = min(self._size, s + MAX_LINE + 1)
+        got = b"".join(self._block(k, i) for k in range(s // BLOCK, (stop - 1) // BLOCK + 1))
+        off = s - (s // BLOCK) * BLOCK
+        e = got.find(b"\n", off)
+        return got[off:e if e >= 0 else len(got)]
+
+    def _block(self, k: int, i: int) -> bytes:
+        got = self._blocks.get(k)
+        if got is not None:
+            self._blocks.move_to_end(k)
+            return got
+        try:
+            with open(self._path, "rb") as fh:
+                fh.seek(k * BLOCK)
+                got = fh.read(BLOCK)
+        except OSError as exc:
+            raise InvalidInputError(
+                f"{self._path}: cannot be read again to recover the decimal text of row {i} "
+                f"({exc.strerror or exc})") from None
+        if hashlib.sha256(got).digest() != self._digests[k]:
+            raise InvalidInputError(
+                f"{self._path}: the file changed after it was read (bytes {k * BLOCK} to "
+                f"{k * BLOCK + BLOCK - 1} differ); the decimal text of row {i} cannot be "
+                "recovered: evaluate the file again")
+        self._blocks[k] = got
+        if len(self._blocks) > 16:
+            self._blocks.popitem(last=False)
+        return got
+
+
+# --------------------------------------------------------------------------- parsing
+
+def _head(data: bytes, start: int):
+    """The first two non-blank lines after ``start``: [(content, offset of the line)], or
+    None when the head needs ``_parse_text`` (comments, quotes, other line breaks, not
+    UTF-8, or too many blank lines)."""
+    out = []
+    pos = start
+    for _ in range(1000):
+        if pos >= len(data) or len(out) == 2:
+            return out
+        nl = data.find(b"\n", pos)
+        end = len(data) if nl < 0 else nl
+        try:
+            line = data[pos:end].decode("utf-8")
+        except UnicodeDecodeError:
+            return None
+        if line.endswith("\r"):
+            line = line[:-1]
+        if any(ch in line for ch in _OTHER_BREAKS) or any(ch in line for ch in "#\"'"):
+            return None
+        if line.strip():
+            out.append((line.strip(), pos))
+        pos = end + 1
+    return None
+
+
+def parse_fast(data: bytes, *, ds: bool, path: str | None = None):
+    """Read ``data`` like ``_parse_text`` when it is a plain decimal CSV, else ``None``.
+
+    Parameters
+    ----------
+    data : bytes
+        The whole file.
+    ds : bool
+        The file is named ``.ds`` (always left to ``_parse_text``).
+    path : str, optional
+        A regular file the bytes came from: the text is then re-read from it, guarded by
+        block digests, and ``data`` is not kept.
+
+    Returns
+    -------
+    tuple or None
+        ``("text", values, rows, notes)`` with ``rows`` a :class:`DecimalRows`.
+
+    Examples
+    --------
+    >>> fmt, values, rows, notes = parse_fast(b"x,y\\n1.5,2\\n-3,0.25\\n", ds=False)
+    >>> values.tolist(), rows[1], rows.exponent, notes
+    ([[1.5, 2.0], [-3.0, 0.25]], ('-3', '0.25'), -2, ['line 1 read as a header: x, y'])
+    >>> parse_fast(b"1 2\\n3 4\\n", ds=False) is None   # white space: left to _parse_text
+    True
+    """
+    if ds:
+        return None
+    start = 3 if data.startswith(_BOM) else 0
+    head = _head(data, start)
+    if not head:
+        return None
+    first = head[0][0]
+    if _INTEGER.match(first) and len(head) > 1 and len(_split_auto(head[1][0])) >= 2:
+        return None  # a point count: the .ds layout
+    sep = ";" if ";" in first else "," if "," in first else None
+    if sep is None:
+        return None
+    notes = []
+    cells0 = [_cell_text(c) for c in _split(first, sep)]
+    body = head[0][1]
+    if not any(_is_number(c) or _NONFINITE.match(c) for c in cells0):
+        if len(head) < 2:
+            return None
+        try:
+            for j, c in enumerate(cells0, start=1):
+                _refuse_foreign_digits(c, j, 1, None)
+        except _Fail:
+            return None
+        if len(_split(head[1][0], sep)) != len(cells0):
+            return None
+        line = data.count(b"\n", 0, head[0][1]) + 1
+        notes.append(f"line {line} read as a header: {', '.join(cells0)}")
+        body = head[1][1]
+    ncols = len(_split(data[body:data.find(b"\n", body) % (len(data) + 1)]
+                       .decode("ascii", "replace"), sep))
+    got = _scan(data, body, sep)
+    if got is None:
+        return None
+    starts, digests, exponent, empty = got
+    n = starts.shape[0]
+    values = _floats(data, body, n, ncols, sep)
+    if values is None:
+        return None
+    psha = _points_sha256(data, body, n, ncols, sep, empty)
+    if path is not None and os.path.isfile(path):
+        rows = DecimalRows(starts, ncols, sep.encode(), path=path, digests=digests,
+                           size=len(data), points_sha256=psha, exponent=exponent)
+    else:
+        rows = DecimalRows(starts, ncols, sep.encode(), data=data, points_sha256=psha,
+                           exponent=exponent)
+    return "text", values, rows, notes
+
+
+def _scan(data: bytes, body: int, sep: str):
+    """One pass over the bytes: block digests, the allowed bytes, line starts, the line
+    lengths and the finest decimal place; None when the body needs ``_parse_text``."""
+    arr = np.frombuffer(data, dtype=np.uint8)
+    digests = [hashlib.sha256(memoryview(data)[k:k + BLOCK]).digest()
+               for k in range(0, len(data), BLOCK)]
+    starts = []
+    max_frac = 0
+    empty = False
+    pos = body
+    while pos < len(data):
+        stop = min(len(data), pos + _CHUNK)
+        if stop < len(data):  # end the chunk after a line feed
+            nl = data.rfind(b"\n", pos, stop)
+            if nl < 0:
+                return None  # a line longer than a chunk
+            stop = nl + 1
+        a = arr[pos:stop]
+        if data[pos:stop].translate(None, _ALLOWED):  # a byte outside the alphabet
+            return None
+        lf = np.flatnonzero(a == 10)
+        if data.find(b"\r", pos, stop) >= 0:
+            cr = np.flatnonzero(a == 13)
+            nxt = cr + 1
+            if nxt[-1] >= a.shape[0] or not np.all(a[nxt] == 10):
+                return None  # a CR that is not before a LF
+        line_start = np.concatenate(([0], lf + 1))
+        line_end = np.concatenate((lf, [a.shape[0]]))
+        if line_start[-1] == a.shape[0]:  # the chunk ends with a LF
+            line_start, line_end = line_start[:-1], line_end[:-1]
+        length = line_end - line_start
+        if length.size and int(length.max()) > MAX_LINE:
+            return None
+        content = length - (a[np.maximum(line_end - 1, 0)] == 13)
+        keep = content > 0
+        starts.append(line_start[keep] + pos)
+        empty = empty or not keep.all()
+        blanks = (data.find(b"\r", pos, stop) >= 0 or data.find(b" ", pos, stop) >= 0
+                  or data.find(b"\t", pos, stop) >= 0)
+        max_frac = max(max_frac, _max_fraction_digits(a, ord(sep), blanks))
+        pos = stop
+    starts = np.concatenate(starts) if starts else np.zeros(0, dtype=np.int64)
+    if starts.shape[0] == 0:
+        return None
+    # 4 bytes an offset when they fit (a 2e6-row file: 8 MB less than int64)
+    small = len(data) < 2**31
+    return starts.astype(np.int32 if small else np.int64), digests, -max_frac, empty
+
+
+def _max_fraction_digits(a, sep: int, blanks: bool) -> int:
+    """The most digits after a decimal point in the bytes ``a`` (plain decimals, whole
+    lines; ``blanks``: spaces, tabs or CR among them): for each point, the distance to the
+    next non-digit."""
+    dots = np.flatnonzero(a == 46)
+    if not dots.size:
+        return 0
+    if blanks:
+        other = np.flatnonzero((a < 48) | (a > 57))
+        nxt = np.searchsorted(other, dots, side="right")
+        after = np.append(other, a.shape[0])[nxt]
+        return int((after - dots).max()) - 1
+    # usually one point a cell: then the cell ends (separators, line feeds) pair up with
+    # the points and the next non-digit after a point is its cell's end
+    other = np.flatnonzero((a == sep) | (a == 10))
+    if other.shape[0] == dots.shape[0] - 1 or (
+            other.shape[0] == dots.shape[0] and other[-1] != a.shape[0] - 1):
+        other = np.append(other, a.shape[0])
+    if (other.shape[0] == dots.shape[0] and np.all(other > dots)
+            and np.all(dots[1:] > other[:-1])):
+        return int((other - dots).max()) - 1
+    other = np.flatnonzero((a < 48) | (a > 57))
+    nxt = np.searchsorted(other, dots, side="right")
+    after = np.append(other, a.shape[0])[nxt]
+    return int((after - dots).max()) - 1
+
+
+def _floats(data: bytes, body: int, n: int, ncols: int, sep: str):
+    """The (n, ncols) float64 values from pyarrow's CSV reader, or None when it refuses a
+    cell or the rows differ from the lines counted."""
+    import pyarrow as pa
+    import pyarrow.csv as pcsv
+
+    names = [f"c{j}" for j in range(ncols)]
+    read = pcsv.ReadOptions(column_names=names, use_threads=True)
+    parse = pcsv.ParseOptions(delimiter=sep, quote_char=False, double_quote=False,
+                              escape_char=False, newlines_in_values=False,
+                              ignore_empty_lines=True)
+    convert = pcsv.ConvertOptions(column_types={c: pa.float64() for c in names},
+                                  null_values=[], strings_can_be_null=False,
+                                  quoted_strings_can_be_null=False, check_utf8=False)
+    out = np.empty((n, ncols), dtype=np.float64)
+    r = 0
+    try:
+        reader = pcsv.open_csv(pa.BufferReader(pa.py_buffer(memoryview(data)[body:])),
+                               read_options=read, parse_options=parse,
+                               convert_options=convert)
+        for batch in reader:
+            k = batch.num_rows
+            if batch.num_columns != ncols or r + k > n:
+                return None
+            for j in range(ncols):
+                col = batch.column(j)
+                if col.null_count:
+                    return None
+                out[r:r + k, j] = col.to_numpy(zero_copy_only=False)
+            r += k
+    except (pa.ArrowInvalid, pa.ArrowTypeError, ValueError):
+        return None
+    if r != n or not np.isfinite(out).all():
+        return None
+    return out
+
+
+def _points_sha256(data: bytes, body: int, n: int, ncols: int, sep: str, empty: bool) -> str:
+    """:meth:`reference.PointSet.sha256` of the text: ``"{n}x{d}:text:"`` then the rows'
+    stripped cells joined by ``,`` and the rows by LF, computed on the bytes (blanks and
+    CR deleted, ``;`` read as ``,``, empty lines dropped)."""
+    h = hashlib.sha256(f"{n}x{ncols}:text:".encode())
+    end = len(data)
+    while end > body and data[end - 1] in b"\r\n\t ":
+        end -= 1
+    view = memoryview(data)[body:end]
+    plain = (sep == "," and data.find(b" ", body) < 0 and data.find(b"\t", body) < 0
+             and data.find(b"\r", body) < 0 and not empty)
+    if plain:
+        h.update(view)  # the body is its canonical text: hashed in place
+        return h.hexdigest()
+    pos, first = body, True
+    while pos < end:
+        stop = min(end, pos + _CHUNK)
+        if stop < end:
+            stop = data.rfind(b"\n", pos, stop) + 1 or stop
+        piece = _NEWLINES.sub(b"\n", data[pos:stop].translate(_CANON, b" \t\r")).strip(b"\n")
+        if piece:
+            if not first:
+                h.update(b"\n")
+            h.update(piece)
+            first = False
+        pos = stop
+    return h.hexdigest()
