@@ -229,3 +229,18 @@ def test_polar_plot_decimates_long_profiles_to_bin_extremes(monkeypatch):
     assert len(full.profile) == n
     radii, all_radii = np.hypot(*g.profile.T), np.hypot(*full.profile.T)
     assert radii.min() == all_radii.min() and radii.max() == all_radii.max()
+
+
+@pytest.mark.parametrize("u,expect", [("0.0015", "0.0085"), ("0.00153", "0.0085"),
+                                      ("0.0002", "0.00854"), ("0.00009", "0.008537")])
+def test_form_values_rounded_to_the_expanded_uncertainty(capsys, u, expect):
+    """GUM 7.2.6: U to two significant digits (0.0015 -> 4 decimals, 0.00153 -> 0.0016,
+    0.0002 = 0.00020 -> 5, 0.00009 = 0.000090 -> 6), RONt to the same place."""
+    rc, out, _ = run(capsys, "circle", "--example", "jywe1999", "--tolerance", "0.02",
+                     "--uncertainty", u)
+    assert rc == 0
+    mzc = next(line for line in out.splitlines() if line.startswith("MZC  ("))
+    assert mzc.split()[-2] == expect
+    assert f"U = {u} mm" in out
+    param = next(line for line in out.splitlines() if line.startswith("  MZC  unfiltered"))
+    assert param.split()[2] == expect

@@ -283,9 +283,33 @@ class CircleReport:
         return unit_factor(self.units, self.form_units)
 
     @property
+    def measurement_uncertainty(self) -> Fraction | None:
+        """The decision's expanded uncertainty ``U`` (k = 2, in :attr:`form_units`, exact)
+        when it was given and is positive, else ``None``.
+
+        Examples
+        --------
+        >>> import reference
+        >>> from tolerance.report import REFERENCES, circle_report
+        >>> pts = reference.validate_points([[1, 0], [0, 1], [-1, 0], [0, -1.01]])
+        >>> res = {name: getattr(reference, func)(pts) for name, func, _ in REFERENCES}
+        >>> rep = circle_report(res, source=None, input_sha256="0" * 64, n_points=4,
+        ...                     tolerance="0.02", uncertainty="0.0015")
+        >>> rep.measurement_uncertainty, rep.form_decimals, rep.fmt_form(rep["MZC"].result.ront)
+        (Fraction(3, 2000), 4, '0.0050')
+        """
+        d = self.decision
+        if d is None or not d.uncertainty_given or d.uncertainty is None or \
+                not d.uncertainty > 0:
+            return None
+        return Fraction(d.uncertainty)
+
+    @property
     def form_decimals(self) -> int:
         """Decimal places of RONt in :attr:`form_units`: the rule of :attr:`decimals`
-        applied to the uncertainty converted exactly (``u * form_factor``).
+        applied to the uncertainty converted exactly (``u * form_factor``), or to the
+        expanded measurement uncertainty ``U`` when it is given and larger (GUM 7.2.6: the
+        value to the decimal place of the second significant digit of its uncertainty).
 
         Examples
         --------
@@ -299,6 +323,9 @@ class CircleReport:
         True
         """
         u = self.uncertainty
+        big_u = self.measurement_uncertainty
+        if big_u is not None:
+            return decimals_for_uncertainty(max(big_u, Fraction(u) * self.form_factor))
         if not u > 0:
             return self.decimals
         return decimals_for_uncertainty(Fraction(u) * self.form_factor)

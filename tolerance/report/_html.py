@@ -188,6 +188,12 @@ def to_html(report: CircleReport) -> str:
     u = report.uncertainty
     form_note = ("" if report.units == report.form_units else
                  f"; RONt in {_e(form_unit)} to {report.form_decimals} decimals")
+    if report.measurement_uncertainty is not None:
+        form_note = (f"; RONt and the parameters in {_e(form_unit)} to "
+                     f"{report.form_decimals} decimals, the place of the second significant "
+                     "digit of the expanded uncertainty U = "
+                     f"{_e(_exact_text(report.measurement_uncertainty))} {_e(form_unit)} "
+                     "(GUM JCGM 100:2008, 7.2.6)")
     w(f'<p class="small">Lengths in {_e(unit)}, rounded to {report.decimals} '
       f"decimals{form_note}" + (f" (proved numerical uncertainty u \u2264 "
                                 f"{_e(_quoted_uncertainty(u))} {_e(unit)}; "

@@ -26,6 +26,11 @@ def _rounding_sentence(report: CircleReport) -> str:
     u = report.uncertainty
     form = ("" if report.form_units == report.units else
             f" (RONt in {report.form_units}: {report.form_decimals} decimals)")
+    big_u = report.measurement_uncertainty
+    if big_u is not None:
+        form = (f" (RONt and the parameters in {report.form_units}: {report.form_decimals} "
+                "decimals, the place of the second significant digit of the expanded "
+                f"uncertainty U = {_exact_text(big_u)} {report.form_units})")
     if not u > 0:
         return f"lengths rounded to {report.decimals} decimals{form}"
     return (f"lengths rounded to {report.decimals} decimals{form}, the second significant "
