@@ -352,7 +352,8 @@ def test_text_table_is_todays_layout(jywe):
 ALLOWED_TAGS = {"html", "head", "meta", "title", "style", "body", "h1", "h2", "p", "table",
                 "tr", "th", "td", "span", "br", "b", "section", "ul", "li",
                 # the inline SVG polar plot and harmonic chart (no script, no link)
-                "div", "svg", "line", "text", "circle", "polygon", "path", "rect"}
+                "div", "svg", "line", "text", "circle", "polygon", "polyline", "path",
+                "rect"}
 
 
 def test_html_has_every_section(jywe):

@@ -13,8 +13,10 @@ import io
 import math
 import textwrap
 
+import numpy as np
+
 from ._decision import UNIT_SYMBOLS
-from ._plot import LEGEND, STYLES, polar_geometry
+from ._plot import LEGEND, STYLES, polar_geometry, runs
 
 __all__ = ["to_pdf", "PDF_EXTRA"]
 
@@ -56,18 +58,21 @@ def _polar(ax, geom, report):
         ax.text(rho * math.cos(a), rho * math.sin(a), "0" if dev == 0 else f"{dev:+g}",
                 fontsize=4.2, color="#888888")
     circles = dict(geom.circles)
-    if "MZC inner" in circles and "MZC outer" in circles:
+    if "MZC inner" in circles and "MZC outer" in circles and \
+            runs(circles["MZC inner"])[1] and runs(circles["MZC outer"])[1]:
         o, i = circles["MZC outer"], circles["MZC inner"]
         ax.fill(list(o[:, 0]) + list(i[::-1, 0]), list(o[:, 1]) + list(i[::-1, 1]),
                 color="#1f5fbf", alpha=0.10, lw=0)
     for label, xy in geom.circles:
         col, width, dash = STYLES[label]
-        ax.plot(xy[:, 0], xy[:, 1], color=col, lw=width * 2.835, ls=_dash(dash),
-                label=LEGEND.get(label))
+        for i, piece in enumerate(runs(xy)[0]):  # matplotlib breaks a line at NaN too
+            ax.plot(piece[:, 0], piece[:, 1], color=col, lw=width * 2.835, ls=_dash(dash),
+                    label=LEGEND.get(label) if i == 0 else None)
     col, width, _ = STYLES["profile"]
     prof = geom.profile
-    ax.plot(list(prof[:, 0]) + [prof[0, 0]], list(prof[:, 1]) + [prof[0, 1]], color=col,
-            lw=width * 2.835, label=LEGEND["profile"])
+    if geom.closed:
+        prof = np.r_[prof, prof[:1]]
+    ax.plot(prof[:, 0], prof[:, 1], color=col, lw=width * 2.835, label=LEGEND["profile"])
     if geom.filtered is not None:
         col, width, _ = STYLES["filtered"]
         f = geom.filtered

@@ -5,7 +5,8 @@ The plot follows the roundness instruments' convention: the angle is true, the r
 deviation from the LSC circle magnified.  A deviation ``delta`` (input unit, about the LSC
 centre) is drawn at the plot radius ``rho(delta) = B + M (delta - lo)`` (``B = 0.35``,
 ``M = 0.6 / (hi - lo)`` of the plot radius, ``[lo, hi]`` the range of the profile and of
-the reference circles), so the profile fills the outer 60 % of the plot.  A reference
+the MZC circles at the points' angles), so the profile fills the outer 60 % of the plot
+(an MCC or MIC far from a short arc is cut where it leaves the plot).  A reference
 circle (centre ``c``, radius ``r``) is drawn through its exact deviation along each ray
 from the LSC centre ``c0``: with ``e = c - c0`` and ``u`` the ray's direction,
 ``delta(u) = u.e + (r - R0) + ((u.e)**2 - |e|**2) / (sqrt(r**2 - |e|**2 + (u.e)**2) + r)``.
@@ -69,7 +70,8 @@ class PolarGeometry:
         The filtered profile (grid), when the report has a filter.
     circles : tuple of (str, ndarray)
         ``("LSC", xy)``, ``("MZC inner", xy)``, ``("MZC outer", xy)``, ``("MCC", xy)``,
-        ``("MIC", xy)`` for the references evaluated.
+        ``("MIC", xy)`` for the references evaluated (721 points around; rows of NaN where
+        the circle leaves the plot: a far centre on a short arc).
     contacts : tuple of (str, float, float)
         ``("outer" | "inner", x, y)`` of the MZC contact points.
     rings : tuple of (float, float)
@@ -79,6 +81,9 @@ class PolarGeometry:
     magnification : float
         Plot radius per input unit of deviation (the renderer multiplies by its plot radius
         and converts the units).
+    closed : bool
+        ``False`` for a partial arc: :attr:`profile` starts after its widest gap and is
+        drawn open.
     """
 
     profile: np.ndarray = field(repr=False)
@@ -88,6 +93,7 @@ class PolarGeometry:
     rings: tuple = ()
     step: float = 0.0
     magnification: float = 0.0
+    closed: bool = True
 
     def paper_magnification(self, plot_radius_mm: float, units: str) -> float:
         """The magnification at a printed plot radius: printed mm per mm of deviation."""
@@ -153,9 +159,14 @@ def polar_geometry(report) -> PolarGeometry | None:
         radii = ((("MZC inner", float(res.r_inner)), ("MZC outer", float(res.r_outer)))
                  if e.name == "MZC" else ((e.name, float(res.radius)),))
         for label, r in radii:
-            curves.append((label, _circle_deviation(ang, ec, r, R0)))
+            # the range: the circles where the points are (on a short arc a circle about a
+            # far centre leaves the plot elsewhere; it is cut there, not fitted in)
+            curves.append((label, _circle_deviation(ang, ec, r, R0),
+                           _circle_deviation(prof.theta, ec, r, R0)))
     idx = _decimate(prof.theta, prof.deviation)
-    pieces = [prof.deviation] + [d for _, d in curves]
+    # the range: the profile and the MZC (it holds the profile); an MCC or MIC far from
+    # the profile (a short arc) is cut where it leaves the plot
+    pieces = [prof.deviation] + [d for label, _, d in curves if label.startswith("MZC")]
     filtered_dev = None
     if ev.filtered_grid is not None:
         filtered_dev = np.asarray(ev.filtered_grid, dtype=float)
@@ -170,6 +181,17 @@ def polar_geometry(report) -> PolarGeometry | None:
         return np.c_[rho * np.cos(theta), rho * np.sin(theta)]
 
     profile = xy(prof.theta[idx], prof.deviation[idx])
+    # a partial arc (a gap wider than 4 mean spacings) is drawn open at its widest gap
+    ts = prof.theta[idx]
+    gaps = np.diff(np.r_[ts, ts[0] + 2 * math.pi])
+    closed = bool(gaps.max() <= 4 * 2 * math.pi / max(prof.n, 1))
+    in_gap = np.zeros(ang.size, dtype=bool)
+    if not closed:
+        k = int(np.argmax(gaps)) + 1
+        profile = np.r_[profile[k:], profile[:k]]
+        gap_start = ts[k - 1]  # the circles are drawn over the arc only
+        in_gap = np.mod(ang - gap_start, 2 * math.pi) < gaps.max()
+        in_gap &= np.mod(ang - gap_start, 2 * math.pi) > 0
     filtered = None
     if filtered_dev is not None:
         filtered = xy(prof.grid_theta, filtered_dev)
@@ -186,13 +208,18 @@ def polar_geometry(report) -> PolarGeometry | None:
     step = step_form / factor
     rings = []
     j = math.ceil(lo / step - 1e-9)
-    while j * step <= hi * (1 + 1e-12) + 1e-300:
+    while j * step <= hi + 1e-9 * span:
         rings.append((j * step_form, _BASE + M * (j * step - lo)))
         j += 1
-    return PolarGeometry(profile=profile, filtered=filtered,
-                         circles=tuple((label, xy(ang, d)) for label, d in curves),
+    circles = []
+    for label, d, _ in curves:
+        c = xy(ang, d)
+        rho = _BASE + M * (d - lo)
+        c[~((rho >= 0.02) & (rho <= 1.12) & np.isfinite(rho)) | in_gap] = np.nan
+        circles.append((label, c))
+    return PolarGeometry(profile=profile, filtered=filtered, circles=tuple(circles),
                          contacts=tuple(contacts), rings=tuple(rings), step=step_form,
-                         magnification=M)
+                         magnification=M, closed=closed)
 
 
 #: (stroke colour, width in mm, dash) of each curve of the plot (SVG and PDF)
@@ -208,6 +235,24 @@ LEGEND = {"profile": "measured profile", "filtered": "filtered profile",
 def _path(xy, R) -> str:
     pts = " ".join(f"{x * R:.3f},{-y * R:.3f}" for x, y in xy)
     return pts
+
+
+def runs(xy):
+    """The pieces of a curve between its NaN rows, and whether it is whole (no NaN)."""
+    bad = ~np.isfinite(xy).all(axis=1)
+    if not bad.any():
+        return [xy], True
+    out, start = [], None
+    for i, b in enumerate(np.r_[bad, True]):
+        if not b and start is None:
+            start = i
+        elif b and start is not None:
+            if i - start >= 2:
+                out.append(xy[start:i])
+            start = None
+    if len(out) > 1 and not bad[0] and not bad[-1]:  # the run across 0 degrees
+        out = [np.r_[out[-1], out[0]]] + out[1:-1]
+    return out, False
 
 
 def _fmt_step(x: float) -> str:
@@ -243,18 +288,23 @@ def polar_svg(geom: PolarGeometry, report, size_mm: float = 92.0) -> str:
                    f'y="{-rho * R * math.sin(math.radians(75)):.3f}" fill="#888888" '
                    f'font-size="1.9">{html.escape(label)}</text>')
     circles = dict(geom.circles)
-    if "MZC inner" in circles and "MZC outer" in circles:
+    if "MZC inner" in circles and "MZC outer" in circles and \
+            runs(circles["MZC inner"])[1] and runs(circles["MZC outer"])[1]:
         d = ("M " + _path(circles["MZC outer"], R) + " Z M "
              + _path(circles["MZC inner"][::-1], R) + " Z")
         out.append(f'<path d="{d}" fill="#1f5fbf" fill-opacity="0.10" stroke="none" '
                    'fill-rule="evenodd"/>')
     for label, xy in geom.circles:
         col, width, dash = STYLES[label]
-        out.append(f'<polygon class="ref {html.escape(label)}" points="{_path(xy, R)}" '
-                   f'fill="none" stroke="{col}" stroke-width="{width}"'
-                   + (f' stroke-dasharray="{dash}"' if dash else "") + "/>")
+        pieces, whole = runs(xy)
+        tag = "polygon" if whole else "polyline"
+        for piece in pieces:
+            out.append(f'<{tag} class="ref {html.escape(label)}" points="{_path(piece, R)}" '
+                       f'fill="none" stroke="{col}" stroke-width="{width}"'
+                       + (f' stroke-dasharray="{dash}"' if dash else "") + "/>")
     col, width, _ = STYLES["profile"]
-    out.append(f'<polygon id="profile" points="{_path(geom.profile, R)}" fill="none" '
+    tag = "polygon" if geom.closed else "polyline"
+    out.append(f'<{tag} id="profile" points="{_path(geom.profile, R)}" fill="none" '
                f'stroke="{col}" stroke-width="{width}" stroke-linejoin="round"/>')
     if geom.filtered is not None:
         col, width, _ = STYLES["filtered"]
