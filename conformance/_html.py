@@ -28,6 +28,7 @@ tr.failed td{background:#fff3f3}code{font-size:.95em}
 dl{display:grid;grid-template-columns:max-content auto;gap:.1em 1em;margin:.5em 0}
 dt{font-weight:600}dd{margin:0}.note{color:#555;font-size:.85em}
 .msg{max-width:28em}td.id{white-space:nowrap}
+svg.plot{margin:.3em .6em .3em 0;font-size:10px}svg.plot text{fill:#333}
 """
 
 
@@ -68,6 +69,59 @@ _NEEDS = {"position": "center", "orientation": "direction", "size": "radius", "f
 def _params_of(docs) -> list:
     """The performance values the cases' references can grade, in report order."""
     return [p for p in PARAMETERS if any(_NEEDS[p] in d["reference"] for d in docs)]
+
+
+_AXES = (("n", "n (points)", True), ("offset_ratio", "offset / size", True),
+         ("span_deg", "arc span (deg)", False), ("form_ratio", "form / size", True))
+
+
+def _worst_relative(g, size):
+    vals = [pg.value / size for pg in g.parameters.values() if pg.name != "orientation"]
+    vals += [pg.value for pg in g.parameters.values() if pg.name == "orientation"]
+    return max(vals) if vals else None
+
+
+def _plots(rep, docs) -> str:
+    """Inline SVG scatter plots: each case's largest error (relative to its size; angles
+    in radians) against each family parameter that varies; failed cases red, cases without
+    a graded value on the top edge."""
+    out = []
+    w, h, m = 260, 170, 34
+    for key, label, log in _AXES:
+        xs = [d.get("parameters", {}).get(key) for d in docs]
+        if any(x is None for x in xs) or len(set(xs)) < 2 or (log and min(xs) <= 0):
+            continue
+        tx = [math.log10(x) if log else float(x) for x in xs]
+        x0, x1 = min(tx), max(tx)
+        ys = []
+        for d in docs:
+            e = _worst_relative(rep["grades"][d["id"]], d["size"])
+            ys.append(None if e is None else max(-17.0, min(1.0, math.log10(e) if e > 0
+                                                            else -17.0)))
+        pts = []
+        for d, xv, yv in zip(docs, tx, ys):
+            px = m + (w - m - 8) * (xv - x0) / (x1 - x0)
+            py = 8 if yv is None else 8 + (h - m - 8) * (1.0 - yv) / 18.0
+            ok = rep["grades"][d["id"]].passed
+            pts.append(f'<circle cx="{px:.1f}" cy="{py:.1f}" r="3" fill="'
+                       f'{"#0a6b1f" if ok else "#b00020"}"><title>{_e(d["id"])}</title>'
+                       f"</circle>")
+        ticks = "".join(f'<text x="{m - 4}" y="{8 + (h - m - 8) * (1 - t) / 18 + 4:.1f}" '
+                        f'text-anchor="end">1e{t}</text>' for t in (0, -6, -12))
+        xl = (f"1e{x0:.0f}" if log else f"{x0:g}", f"1e{x1:.0f}" if log else f"{x1:g}")
+        out.append(f'<svg class="plot" width="{w}" height="{h}" viewBox="0 0 {w} {h}" '
+                   f'role="img" aria-label="largest error against {_e(label)}">'
+                   f'<rect x="{m}" y="8" width="{w - m - 8}" height="{h - m - 8}" '
+                   f'fill="#fafafa" stroke="#999"/>{ticks}'
+                   f'<text x="{m}" y="{h - m + 14}">{xl[0]}</text>'
+                   f'<text x="{w - 8}" y="{h - m + 14}" text-anchor="end">{xl[1]}</text>'
+                   f'<text x="{(w + m) / 2:.0f}" y="{h - 6}" text-anchor="middle">{_e(label)}'
+                   f"</text>{''.join(pts)}</svg>")
+    if not out:
+        return ""
+    return ('<div class="plots"><p class="note">Largest error of each case relative to its '
+            "size (orientation: radians), log scale, against the family parameters that vary; "
+            "red: failed; on the top edge: nothing graded.</p>" + "".join(out) + "</div>")
 
 
 def _anchor(label_index: int, case_id: str) -> str:
@@ -208,6 +262,7 @@ def render_html(reports, *, suite: str, suite_sha256: str, data_href: str = "") 
             ok = sum(rep["grades"][d["id"]].passed for d in el_docs)
             out.append(f"<h3>{_e(el)}: {_verdict(ok == len(el_docs))} {ok} of "
                        f"{len(el_docs)} cases passed</h3>")
+            out.append(_plots(rep, el_docs))
             out.append(f'<table class="cases" data-program="{i}" data-element="{_e(el)}">'
                        "<thead><tr><th>case</th><th>provenance</th><th>verdict</th>"
                        + "".join(f"<th>{p}<br><span class=\"note\">excess / MPE</span></th>"

@@ -161,6 +161,7 @@ class _Rows(HTMLParser):
     def __init__(self):
         super().__init__()
         self.tables, self.summary, self.fails, self.links, self.external = [], 0, 0, [], []
+        self.plots, self.dots = 0, 0
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
@@ -173,6 +174,10 @@ class _Rows(HTMLParser):
             self.summary += 1
         if tag == "a":
             self.links.append(a["href"])
+        if tag == "svg":
+            self.plots += 1
+        if tag == "circle":
+            self.dots += 1
         if tag in ("script", "link", "img") or (a.get("src") or "").startswith("http"):
             self.external.append(tag)
 
@@ -190,6 +195,9 @@ def test_html_report_structure_and_output_safety(suite, scripts, tmp_path, capsy
     p = _Rows()
     p.feed(report.read_text())
     assert p.summary == 3 and not p.external
+    # the offset family varies n, the offset and the form: three plots per program, one
+    # dot per case in each
+    assert p.plots == 9 and p.dots == 27
     # one table per program (one element), one row per case; results file first
     assert [(t[0], t[1], t[2]) for t in p.tables] == [(str(i), "circle", 3) for i in range(3)]
     assert [t[3] for t in p.tables] == [3, 0, 3]
