@@ -244,3 +244,41 @@ def test_form_values_rounded_to_the_expanded_uncertainty(capsys, u, expect):
     assert f"U = {u} mm" in out
     param = next(line for line in out.splitlines() if line.startswith("  MZC  unfiltered"))
     assert param.split()[2] == expect
+
+
+def test_polar_plot_of_a_partial_arc_and_of_a_perfect_circle():
+    t = np.radians(np.linspace(0, 60, 25))
+    r = 5 + 1e-3 * np.cos(7 * t)
+    pts = np.c_[r * np.cos(t), r * np.sin(t)]
+    res = {}
+    for n, f, _ in REFERENCES:
+        try:
+            res[n] = getattr(reference, f)(pts)
+        except reference.InvalidInputError as exc:  # the MIC of a 60-degree arc
+            res[n] = exc
+    ev = evaluate_roundness(pts, res)
+    rep = circle_report(res, source=None, input_sha256="0" * 64, n_points=25,
+                        evaluation=ev)
+    g = polar_geometry(rep)
+    assert not g.closed
+    lo, hi = np.degrees(ev.profile.theta.min()), np.degrees(ev.profile.theta.max())
+    radii = np.hypot(*g.profile.T)  # the profile fills the plot (not a far MCC)
+    assert radii.min() >= 0.35 - 1e-12 and radii.max() <= 0.95 + 1e-12
+    assert radii.max() - radii.min() > 0.3
+    ang = np.degrees(np.arctan2(g.profile[-1, 1], g.profile[-1, 0]))
+    assert ang == pytest.approx(hi, abs=1e-9)  # open: it ends at the arc's end
+    for _, xy in g.circles:  # nothing drawn across the gap (angles about the LSC centre)
+        ok = np.isfinite(xy).all(axis=1)
+        a_ = np.degrees(np.mod(np.arctan2(xy[ok, 1], xy[ok, 0]), 2 * np.pi))
+        assert np.all((a_ >= lo - 1e-9) & (a_ <= hi + 1e-9))
+    assert "<polyline" in to_html(rep)
+    # eight lattice points on one circle (radius 5): RONt 0, the plot has a finite scale
+    sq = np.array([[3.0, 4.0], [-4.0, 3.0], [-3.0, -4.0], [4.0, -3.0],
+                   [5.0, 0.0], [0.0, 5.0], [-5.0, 0.0], [0.0, -5.0]])
+    res = {n: getattr(reference, f)(sq) for n, f, _ in REFERENCES}
+    assert res["MZC"].ront == 0
+    rep = circle_report(res, source=None, input_sha256="0" * 64, n_points=8,
+                        evaluation=evaluate_roundness(sq, res))
+    g = polar_geometry(rep)
+    assert np.all(np.isfinite(g.profile)) and 0 < g.step
+    assert to_pdf(rep).startswith(b"%PDF-")

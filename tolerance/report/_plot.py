@@ -173,7 +173,8 @@ def polar_geometry(report) -> PolarGeometry | None:
         pieces.append(filtered_dev)
     lo = min(float(np.min(p)) for p in pieces)
     hi = max(float(np.max(p)) for p in pieces)
-    span = hi - lo if hi > lo else max(abs(hi), 1e-300) * 1e-6 or 1.0
+    # a perfect circle (RONt 0 or rounding noise): at least 1e-12 of the radius
+    span = max(hi - lo, 1e-12 * abs(R0), 1e-300)
     M = _SPAN / span
 
     def xy(theta, dev):
