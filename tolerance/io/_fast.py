@@ -49,7 +49,7 @@ MIN_BYTES = 1 << 20
 #: longest body line (bytes, CR included) of the fast path
 MAX_LINE = 100
 #: block size of the digests that guard the re-reading of a regular file
-BLOCK = 1 << 16
+BLOCK = 1 << 13
 # chunk of the vectorised passes over the body (bounded temporaries)
 _CHUNK = 1 << 22
 
@@ -71,7 +71,7 @@ class DecimalRows(Sequence):
 
     Parameters
     ----------
-    starts : ndarray of int64
+    starts : ndarray of int32 or int64
         Byte offset of the first byte of every row's line.
     ncols : int
         Cells per line.
@@ -81,8 +81,8 @@ class DecimalRows(Sequence):
         The file's bytes (kept for standard input and streams).
     path : str, optional
         A regular file to re-read rows from, guarded by ``digests``.
-    digests : list of bytes, optional
-        SHA-256 of every ``BLOCK``-byte block of the file.
+    digests : bytes, optional
+        SHA-256 of every ``BLOCK``-byte block of the file, one after the other.
     size : int, optional
         The file's size in bytes.
     cols : tuple of int, optional
@@ -231,13 +231,13 @@ class DecimalRows(Sequence):
             raise InvalidInputError(
                 f"{self._path}: cannot be read again to recover the decimal text of row {i} "
                 f"({exc.strerror or exc})") from None
-        if hashlib.sha256(got).digest() != self._digests[k]:
+        if hashlib.sha256(got).digest() != self._digests[32 * k:32 * k + 32]:
             raise InvalidInputError(
                 f"{self._path}: the file changed after it was read (bytes {k * BLOCK} to "
                 f"{k * BLOCK + BLOCK - 1} differ); the decimal text of row {i} cannot be "
                 "recovered: evaluate the file again")
         self._blocks[k] = got
-        if len(self._blocks) > 16:
+        if len(self._blocks) > 64:
             self._blocks.popitem(last=False)
         return got
 
@@ -347,8 +347,8 @@ def _scan(data: bytes, body: int, sep: str):
     """One pass over the bytes: block digests, the allowed bytes, line starts, the line
     lengths and the finest decimal place; None when the body needs ``_parse_text``."""
     arr = np.frombuffer(data, dtype=np.uint8)
-    digests = [hashlib.sha256(memoryview(data)[k:k + BLOCK]).digest()
-               for k in range(0, len(data), BLOCK)]
+    view, sha = memoryview(data), hashlib.sha256
+    digests = b"".join([sha(view[k:k + BLOCK]).digest() for k in range(0, len(data), BLOCK)])
     starts = []
     max_frac = 0
     empty = False
@@ -447,7 +447,9 @@ def _floats(data: bytes, body: int, n: int, ncols: int, sep: str):
                 col = batch.column(j)
                 if col.null_count:
                     return None
-                out[r:r + k, j] = col.to_numpy(zero_copy_only=False)
+                # the data buffer itself (Array.to_numpy() here costs ~3x the array in RSS)
+                out[r:r + k, j] = np.frombuffer(col.buffers()[1], dtype=np.float64, count=k,
+                                                offset=8 * col.offset)
             r += k
     except (pa.ArrowInvalid, pa.ArrowTypeError, ValueError):
         return None
