@@ -74,7 +74,9 @@ def _filter_sentence(report) -> str | None:
     return (f"filter: {FILTER_STANDARD}; Gaussian, cut-off {c} UPR, transmission "
             f"a_k = exp(-pi (alpha k / {c})^2), alpha = sqrt(ln 2 / pi) (50 % at {c} UPR, "
             f"mean radius kept); {prof.n} equiangular points about the LSC centre ({how}); "
-            "the four reference circles re-associated on the filtered profile")
+            "the four reference circles re-associated on the filtered profile"
+            + ("; the decision compares the unfiltered RONt (the certified one when the "
+               "MZC is certified)" if report.decision is not None else ""))
 
 
 def _harmonics_sentence(report) -> str | None:
@@ -104,7 +106,7 @@ def evaluation_lines(report) -> list[str]:
             f"RONq / {unit}", "what is proved")
     table = [head] + [(r, prof, *vals, status) for r, prof, vals, status in rows]
     widths = [max(len(t[i]) for t in table) for i in range(6)]
-    lines = ["ISO 12181-1 parameters (profile about the LSC centre; unfiltered: the points "
+    lines = ["ISO 12181-1 parameters about each reference circle (unfiltered: the points "
              "as given):"]
     for t in table:
         cells = [t[0].ljust(widths[0]), t[1].ljust(widths[1])] + \
