@@ -160,6 +160,17 @@ def test_rows_are_recovered_from_the_file_and_guarded(tmp_path, fast):
         ps.text[25_000]
 
 
+def test_rows_pickle(tmp_path, fast):
+    import pickle
+
+    p = tmp_path / "p.csv"
+    p.write_text("x,y\n1.5,2\n-3,0.25\n")
+    ps = read_points(p)
+    back = pickle.loads(pickle.dumps(ps))
+    assert back.text == ps.text == (("1.5", "2"), ("-3", "0.25"))
+    assert back.sha256() == ps.sha256() and back.exact(1) == (-3, Fraction(1, 4))
+
+
 def test_stream_input_keeps_its_bytes(fast):
     raw = b"x,y\n" + b"".join(b"%d.5,%d\n" % (k, -k) for k in range(100))
     ps = read_points(io.BytesIO(raw))

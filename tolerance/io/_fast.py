@@ -32,6 +32,7 @@ from __future__ import annotations
 import hashlib
 import os
 import re
+import threading
 from collections import OrderedDict
 from collections.abc import Sequence
 
@@ -114,6 +115,15 @@ class DecimalRows(Sequence):
         self.points_sha256 = points_sha256
         self.exponent = exponent
         self._blocks = OrderedDict()
+        self._lock = threading.Lock()
+
+    def __getstate__(self):  # picklable (a process pool, dask): without the lock and cache
+        state = dict(self.__dict__)
+        del state["_lock"], state["_blocks"]
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state, _blocks=OrderedDict(), _lock=threading.Lock())
 
     def __len__(self) -> int:
         return int(self._starts.shape[0])
@@ -181,7 +191,7 @@ class DecimalRows(Sequence):
         new = DecimalRows(self._starts, self._ncols, self._sep.encode(), data=self._data,
                           path=self._path, digests=self._digests, size=self._size,
                           cols=tuple(base[j] for j in cols))
-        new._blocks = self._blocks
+        new._blocks, new._lock = self._blocks, self._lock
         return new
 
     def column(self, j: int) -> list[str]:
@@ -219,10 +229,11 @@ class DecimalRows(Sequence):
         return got[off:e if e >= 0 else len(got)]
 
     def _block(self, k: int, i: int) -> bytes:
-        got = self._blocks.get(k)
-        if got is not None:
-            self._blocks.move_to_end(k)
-            return got
+        with self._lock:  # the text may be read from two threads (a background hash)
+            got = self._blocks.get(k)
+            if got is not None:
+                self._blocks.move_to_end(k)
+                return got
         try:
             with open(self._path, "rb") as fh:
                 fh.seek(k * BLOCK)
@@ -236,9 +247,10 @@ class DecimalRows(Sequence):
                 f"{self._path}: the file changed after it was read (bytes {k * BLOCK} to "
                 f"{k * BLOCK + BLOCK - 1} differ); the decimal text of row {i} cannot be "
                 "recovered: evaluate the file again")
-        self._blocks[k] = got
-        if len(self._blocks) > 64:
-            self._blocks.popitem(last=False)
+        with self._lock:
+            self._blocks[k] = got
+            if len(self._blocks) > 64:
+                self._blocks.popitem(last=False)
         return got
 
 
