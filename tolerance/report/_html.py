@@ -48,6 +48,7 @@ table.sign td.date { width: 14%; } table.sign th.role { width: 13%; }
 .fill { display: inline-block; min-width: 60mm; border-bottom: 0.6pt solid #000; }
 .plots { display: flex; gap: 4mm; align-items: flex-start; flex-wrap: wrap; }
 .plots svg { flex: none; }
+.plot-side { flex: 1; min-width: 60mm; }
 section, tr { page-break-inside: avoid; break-inside: avoid; }
 @media print { body { padding: 0; font-size: 8pt; } }
 """

@@ -206,13 +206,13 @@ def evaluation_html(report, w) -> None:
     w("</p>")
     w("</section>")
     geom = polar_geometry(report)
-    hsvg = harmonics_svg(report)
+    hsvg = harmonics_svg(report, width_mm=100.0, height_mm=42.0)
     w('<section><h2>Polar plot' + (" and harmonics" if hsvg else "") + "</h2>")
     w('<div class="plots">')
-    w(polar_svg(geom, report))
+    w(polar_svg(geom, report, size_mm=78.0))
+    w('<div class="plot-side">')
     if hsvg:
         w(hsvg)
-    w("</div>")
     present = {"profile"} | {label for label, _ in geom.circles}
     if geom.filtered is not None:
         present.add("filtered")
@@ -226,11 +226,12 @@ def evaluation_html(report, w) -> None:
                      f'border-top:1.5px {style} {col}"></span>&nbsp;{_e(text)}')
     items.append('<span style="color:#1f5fbf">\u25cf MZC outer contacts, '
                  "\u25cb inner contacts</span>")
-    w('<p class="small" id="legend">' + " &nbsp; ".join(items)
-      + ". The radial deviation about the LSC centre is magnified, the angle true; each "
+    w('<p class="small" id="legend">' + "<br>".join(items)
+      + "<br>The radial deviation about the LSC centre is magnified, the angle true; each "
       "reference circle is drawn through its exact deviation along every ray from the LSC "
       "centre.")
     h = _harmonics_sentence(report)
     if h:
         w(f" {_e(h[0].upper() + h[1:])}.")
-    w("</p></section>")
+    w("</p></div></div>")
+    w("</section>")
