@@ -127,3 +127,57 @@ def test_large_circle_references_certify_and_agree_with_numpy(monkeypatch):
     for g, w in zip(got, want):
         assert (g.center_exact, g.r_inner, g.r_outer, g.contacts) == \
             (w.center_exact, w.r_inner, w.r_outer, w.contacts)
+
+
+def _with_planted(v):
+    """A ring plus points just outside its hull, on a hull edge, and exact duplicates."""
+    from reference.solvers.circle.mic import _convex_hull_exact
+    ps = PointSet(v)
+    hull = _convex_hull_exact(ps)
+    a, b = v[hull[0]], v[hull[1]]
+    mid = 0.5 * (a + b)
+    out = mid + 1e-9 * np.array([b[1] - a[1], a[0] - b[0]])  # right of the CCW edge
+    return np.vstack([v, [mid], [out], v[hull[5]], [v[hull[7]] * (1 + 2**-52)]]), hull
+
+
+def test_fan_containment_kernel_matches_numpy_and_finds_outside(monkeypatch):
+    from reference.verifier.circle_mic import hull_outside
+    v, hull = _with_planted(_ring(N, 5))
+    ps = PointSet(v)
+    got = hull_outside(ps, hull)
+    _numpy_path(monkeypatch)
+    want = hull_outside(PointSet(v), hull)
+    assert np.array_equal(got, want)
+    n0 = N
+    assert n0 + 1 in set(got.tolist())          # the planted outside point
+    assert n0 not in set(got.tolist()) and n0 + 2 not in set(got.tolist())
+    # brute force on the flagged and the planted points: right of some edge, exactly
+    from reference.verifier.circle_mic import _outside_by_edges
+    probe = np.array(sorted(set(got.tolist()) | {n0, n0 + 1, n0 + 2, n0 + 3}))
+    assert np.array_equal(_outside_by_edges(ps, np.asarray(hull), probe), got)
+
+
+def test_fan_containment_on_decimal_text():
+    from reference.verifier.circle_mic import hull_outside
+    from reference.solvers.circle.mic import _convex_hull_exact
+    v = np.round(_ring(N, 6), 4)
+    text = tuple((f"{a:.4f}", f"{b:.4f}") for a, b in v)
+    ps = validate_points(text, dim=2)
+    hull = _convex_hull_exact(ps, inside=v.mean(axis=0))
+    assert hull_outside(ps, hull).size == 0
+    import reference
+    res = reference.maximum_inscribed_circle(ps)
+    assert res.certified, res.verification.reason
+
+
+def test_large_mic_certifies_and_agrees_with_numpy(monkeypatch):
+    import reference
+    v = _ring(N, 7)
+    got = reference.maximum_inscribed_circle(v)
+    assert got.certified, got.verification.reason
+    _numpy_path(monkeypatch)
+    assert reference.verify(got.certificate, PointSet(v)).certified
+    want = reference.maximum_inscribed_circle(v)
+    assert (got.center_exact, got.radius, got.contacts) == \
+        (want.center_exact, want.radius, want.contacts)
+    assert sorted(got.certificate.witness["hull"]) == sorted(want.certificate.witness["hull"])

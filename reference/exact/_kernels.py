@@ -141,3 +141,114 @@ def extreme_candidates(v, cx, cy, e, band, c4):
             d2s[k] = d2
             k += 1
     return idx[:k].copy(), d2s[:k].copy(), hi, lo
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _det_bound(ax, ay, bx, by, px, py, e, u):
+    """``(det, bound)``: the float ``(b - a) x (p - a)`` and the bound on its error of
+    :func:`reference.verifier.circle_geometry.orient_signs` (every coordinate within ``e``
+    of its exact value), operation by operation."""
+    ex = bx - ax
+    ey = by - ay
+    qx = px - ax
+    qy = py - ay
+    t1 = ex * qy
+    t2 = ey * qx
+    ea = 2 * e + u * max(abs(ex), abs(ey))
+    eq = 2 * e + u * max(abs(qx), abs(qy))
+    bound = 1.01 * (ea * (abs(qx) + abs(qy)) + eq * (abs(ex) + abs(ey)) + 2 * ea * eq
+                    + 4 * u * (abs(t1) + abs(t2)))
+    return t1 - t2, bound
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _orient(ax, ay, bx, by, px, py, e, u):
+    """Sign of ``(b - a) x (p - a)``: +1 or -1 when the float filter proves it, else 0."""
+    det, bound = _det_bound(ax, ay, bx, by, px, py, e, u)
+    if det > bound:
+        return 1
+    if det < -bound:
+        return -1
+    return 0
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _pseudo(dx, dy):
+    """A float in ``[0, 4)`` increasing with the direction angle of ``(dx, dy)``."""
+    s = abs(dx) + abs(dy)
+    if not s > 0:
+        return 0.0
+    return 1.0 - dx / s if dy >= 0 else 3.0 + dx / s
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _wedge(ph, tbl, a):
+    """The last vertex whose pseudo-angle is <= ``a`` (the wedge ``a`` falls in)."""
+    m = ph.shape[0]
+    nb = tbl.shape[0]
+    k = tbl[min(max(int(a * (nb / 4.0)), 0), nb - 1)]
+    while k + 1 < m and ph[k + 1] <= a:
+        k += 1
+    return k if k >= 0 else m - 1
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _left(ax, ay, bx, by, px, py, e, u):
+    """Does the float filter prove ``(b - a) x (p - a) > 0``?"""
+    det, bound = _det_bound(ax, ay, bx, by, px, py, e, u)
+    return det > bound
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _in_fan_triangle(hx, hy, k, ox, oy, px, py, e, u):
+    """Is ``p`` proved (float filter) strictly inside the triangle ``(o, h_k, h_k+1)``?"""
+    m = hx.shape[0]
+    k = k % m
+    k1 = k + 1 if k + 1 < m else 0
+    return (_left(ox, oy, hx[k], hy[k], px, py, e, u)
+            & _left(hx[k], hy[k], hx[k1], hy[k1], px, py, e, u)
+            & _left(hx[k1], hy[k1], ox, oy, px, py, e, u))
+
+
+@_jit
+def fan_rest(v, hx, hy, hid, ph, tbl, ox, oy, e, u, box, g):
+    """One pass of :func:`reference.verifier.circle_mic.hull_outside`: the rows NOT proved
+    (float filter) to lie strictly inside a triangle ``(o, h_k, h_k+1)`` of the fan about
+    ``o``, with the wedge ``k`` of their pseudo-angle.  A row that is a vertex itself
+    (index in ``hid``) is in the hull.  ``ph``: pseudo-angles of the vertices about ``o``
+    (non-decreasing); ``tbl``: for each of ``len(tbl)`` equal slices of ``[0, 4)`` the last
+    vertex at or below the slice's start (-1 if none).  Which triangles are tried (the
+    wedge of the row's cell in a ``g x g`` grid over ``box``, its neighbours, then the
+    wedge of the row's own pseudo-angle) is a heuristic; the triangle test is the proof."""
+    n = v.shape[0]
+    m = hx.shape[0]
+    gx = g / max(box[1] - box[0], 1e-300)
+    gy = g / max(box[3] - box[2], 1e-300)
+    cell = np.empty(g * g, np.intp)
+    for ci in range(g):
+        for cj in range(g):
+            cx = box[0] + (ci + 0.5) / gx
+            cy = box[2] + (cj + 0.5) / gy
+            cell[ci * g + cj] = _wedge(ph, tbl, _pseudo(cx - ox, cy - oy))
+    rest = np.empty(n, np.intp)
+    wk = np.empty(n, np.intp)
+    r = 0
+    for i in range(n):
+        px = v[i, 0]
+        py = v[i, 1]
+        ci = min(max(int((px - box[0]) * gx), 0), g - 1)
+        cj = min(max(int((py - box[2]) * gy), 0), g - 1)
+        k = cell[ci * g + cj]
+        if (_in_fan_triangle(hx, hy, k, ox, oy, px, py, e, u)
+                or _in_fan_triangle(hx, hy, k + m - 1, ox, oy, px, py, e, u)
+                or _in_fan_triangle(hx, hy, k + 1, ox, oy, px, py, e, u)):
+            continue
+        k = _wedge(ph, tbl, _pseudo(px - ox, py - oy))
+        if hid[k] == i or hid[(k + 1) % m] == i:
+            continue
+        if _in_fan_triangle(hx, hy, k, ox, oy, px, py, e, u):
+            continue
+        rest[r] = i
+        wk[r] = k
+        r += 1
+    return rest[:r].copy(), wk[:r].copy()

@@ -12,6 +12,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from reference.exact._kernels import _orient, _pseudo
+
 _FLAGS = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False,
               fastmath={"reassoc", "contract", "nsz", "nnan", "ninf"})
 _jit = numba.njit(**_FLAGS)
@@ -116,3 +118,112 @@ def radial_stats(v, cx, cy):
             hi = max(hi, d)
         s += t
     return s, lo, hi
+
+
+@_jit
+def fan_candidates(v, ox, oy, nb):
+    """Rows that may be vertices of the convex hull (a superset, up to float error: the
+    solver's hull is checked exactly afterwards).  The farthest row from ``o`` (a point
+    inside the hull) in each of ``nb`` pseudo-angle slices spans a star polygon inside the
+    hull; a row strictly inside it (by a relative margin) is no vertex (Akl-Toussaint with
+    many directions)."""
+    n = v.shape[0]
+    bd = np.full(nb, -1.0)
+    bi = np.full(nb, -1, np.intp)
+    ang = np.empty(n)
+    sc = nb / 4.0
+    for i in range(n):
+        dx = v[i, 0] - ox
+        dy = v[i, 1] - oy
+        ang[i] = _pseudo(dx, dy)
+        b = min(int(ang[i] * sc), nb - 1)
+        d2 = dx * dx + dy * dy
+        if d2 > bd[b]:
+            bd[b] = d2
+            bi[b] = i
+    far = bi[bi >= 0]
+    nf = far.shape[0]
+    if nf < 3:
+        return np.arange(n)
+    pos = np.empty(nb, np.intp)  # slice -> position of its (or the previous) far row
+    j = -1
+    for b in range(nb):
+        if bi[b] >= 0:
+            j += 1
+        pos[b] = j
+    keep = np.empty(n, np.intp)
+    k = 0
+    for i in range(n):
+        px = v[i, 0]
+        py = v[i, 1]
+        a = ang[i]
+        b = min(int(a * sc), nb - 1)
+        p = pos[b]
+        f = far[p]
+        if a >= ang[f]:
+            ia, ib = f, far[(p + 1) % nf]
+        else:
+            ia, ib = far[(p - 1) % nf], f
+        ex = v[ib, 0] - v[ia, 0]
+        ey = v[ib, 1] - v[ia, 1]
+        qx = px - v[ia, 0]
+        qy = py - v[ia, 1]
+        cr = ex * qy - ey * qx
+        if cr > 1e-9 * (abs(ex) + abs(ey)) * (abs(qx) + abs(qy)):
+            continue
+        keep[k] = i
+        k += 1
+    return keep[:k].copy()
+
+
+@_jit
+def _chain_push(x, y, h, k, lo, i, e, u):
+    """Pop the turns of ``h[:k]`` (keeping ``lo`` points) that are not strict left turns
+    towards ``i``, push ``i``: ``(k, unsure)``."""
+    unsure = False
+    while k >= lo + 2:
+        s = _orient(x[h[k - 2]], y[h[k - 2]], x[h[k - 1]], y[h[k - 1]], x[i], y[i], e, u)
+        if s == 0:
+            unsure = True
+        if s > 0:
+            break
+        k -= 1
+    h[k] = i
+    return k + 1, unsure
+
+
+@_jit
+def monotone_chain(x, y, e, u):
+    """Andrew's monotone chain on points sorted by (x, y), distinct, with the orientation
+    float filter of the verifier: ``(hull positions CCW from the first, unsure)``;
+    ``unsure`` when some turn could not be decided in floats (the caller then uses the
+    exact chain)."""
+    n = x.shape[0]
+    h = np.empty(2 * n + 1, np.intp)
+    k = 0
+    unsure = False
+    for i in range(n):
+        k, un = _chain_push(x, y, h, k, 0, i, e, u)
+        unsure |= un
+    lo = k - 1
+    for i in range(n - 2, -1, -1):
+        k, un = _chain_push(x, y, h, k, lo, i, e, u)
+        unsure |= un
+    return h[:k - 1].copy(), unsure
+
+
+@_jit
+def sector_nearest(v, cx, cy, nsec):
+    """The nearest row to ``c`` in each of ``nsec`` pseudo-angle sectors (-1 if empty)."""
+    bd = np.full(nsec, np.inf)
+    bi = np.full(nsec, -1, np.intp)
+    sc = nsec / 4.0
+    for i in range(v.shape[0]):
+        dx = v[i, 0] - cx
+        dy = v[i, 1] - cy
+        b = min(int(_pseudo(dx, dy) * sc), nsec - 1)
+        d2 = dx * dx + dy * dy
+        if d2 < bd[b]:
+            bd[b] = d2
+            bi[b] = i
+    return bi

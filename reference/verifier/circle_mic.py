@@ -15,6 +15,7 @@ from fractions import Fraction
 import numpy as np
 
 from reference.exact.numbers import TINY, U
+from reference.exact.passes import kernels
 from reference.exact.points import PointSet
 from reference.verifier.certificate import (Certificate, finite_float, register_verifier,
                                             Verdict, Verification)
@@ -33,56 +34,132 @@ MAX_MIC_SUBSET = 80
 
 def hull_outside(ps: PointSet, hull, pts_xy=None):
     """Indices of points (or rows of ``pts_xy``) not in the closed convex polygon ``hull``
-    (CCW), decided exactly: a point is inside iff it is left of or on every edge."""
-    h = np.asarray(hull)
+    (CCW, strictly convex), decided exactly: a point is inside iff it is left of or on
+    every edge.
+
+    Rows of ``pts_xy`` (a few float points) are tested against every edge.  The data
+    points take one pass over a fan of triangles ``(o, h_k, h_k+1)`` about a float point
+    ``o``: once ``o`` is proved strictly left of every edge and the vertices are proved to
+    wind once around it (so the polygon is convex and the triangles tile it), a point
+    proved inside its triangle (float filter, or exactly) is inside the polygon; any other
+    is tested against every edge.  The wedge a point is tried in is chosen by a float
+    pseudo-angle, a heuristic that decides nothing.  Without such an ``o`` every point is
+    tested against every edge.
+    """
+    h = np.asarray(hull, dtype=np.intp)
     m = len(h)
-    v = ps.values
-    p = v if pts_xy is None else np.asarray(pts_xy, dtype=np.float64)
-    k = p.shape[0]
-    # wedge of each point about an interior reference point, then one edge test; points the
-    # wedge test cannot place get tested against every edge
-    hv = v[h]
-    ref = hv[[0, m // 3, (2 * m) // 3]].mean(axis=0)
-    ang_h = np.arctan2(hv[:, 1] - ref[1], hv[:, 0] - ref[0])
-    start = int(np.argmin(ang_h))
-    order = np.roll(np.arange(m), -start)
-    ang_sorted = ang_h[order]
-    ang_p = np.arctan2(p[:, 1] - ref[1], p[:, 0] - ref[0])
-    pos = np.searchsorted(ang_sorted, ang_p, side="right") - 1
-    e0 = order[pos % m]
-    e1 = order[(pos + 1) % m]
-    pid = np.arange(k) if pts_xy is None else None
-    s = (orient_signs(ps, h[e0], h[e1], p_idx=pid) if pts_xy is None
-         else orient_signs(ps, h[e0], h[e1], p_xy=p))
-    doubtful = np.flatnonzero(s < 0)
+    if pts_xy is not None:
+        p = np.asarray(pts_xy, dtype=np.float64).reshape(-1, 2)
+        return np.array([j for j in range(p.shape[0]) if np.any(orient_signs(
+            ps, h, np.roll(h, -1), p_xy=np.repeat(p[j:j + 1], m, axis=0)) < 0)], dtype=np.intp)
+    fan = _fan(ps, h)
+    if fan is None:
+        return _outside_by_edges(ps, h, np.arange(ps.n))
+    rest, wk = _fan_rest(ps, fan)
+    o, rot = fan[0], fan[1]
+    fo = (Fraction(o[0]), Fraction(o[1]))
     out = []
-    for j in doubtful:
-        a = h
-        b = np.roll(h, -1)
-        if pts_xy is None:
-            ss = orient_signs(ps, a, b, p_idx=np.full(m, j))
-        else:
-            ss = orient_signs(ps, a, b, p_xy=np.repeat(p[j:j + 1], m, axis=0))
-        if np.any(ss < 0):
-            out.append(int(j))
-    # the wedge test only proves "inside" when the point is inside the wedge's triangle: a
-    # point left of its wedge edge but in the wrong wedge is caught by a full edge test on
-    # the points near the wedge rays (few); do it for all points whose angle is within
-    # 1e-9 of a ray
-    near = np.flatnonzero(np.min(np.abs(ang_p[:, None] - ang_sorted[None, :]), axis=1) < 1e-9) \
-        if k * m <= 4_000_000 else np.arange(0)
-    for j in near:
-        if j in out:
-            continue
-        a = h
-        b = np.roll(h, -1)
-        if pts_xy is None:
-            ss = orient_signs(ps, a, b, p_idx=np.full(m, j))
-        else:
-            ss = orient_signs(ps, a, b, p_xy=np.repeat(p[j:j + 1], m, axis=0))
-        if np.any(ss < 0):
-            out.append(int(j))
+    for i, k in zip(rest.tolist(), wk.tolist()):
+        a, b = ps.exact(int(rot[k])), ps.exact(int(rot[(k + 1) % m]))
+        pe = ps.exact(i)
+        if _cross(fo, a, pe) >= 0 and _cross(a, b, pe) >= 0 and _cross(b, fo, pe) >= 0:
+            continue  # in the closed triangle (o, a, b), exactly
+        if _outside_by_edges(ps, h, np.array([i])).size:
+            out.append(i)
     return np.array(sorted(out), dtype=np.intp)
+
+
+def _cross(a, b, p):
+    """Exact ``(b - a) x (p - a)``."""
+    return (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+
+
+def _outside_by_edges(ps: PointSet, h, idx):
+    """The points ``idx`` right of some edge of the polygon ``h``, exactly (one exact
+    orientation pass per edge)."""
+    bad = np.zeros(len(idx), dtype=bool)
+    m = len(h)
+    for k in range(m):
+        s = orient_signs(ps, np.full(len(idx), h[k]), np.full(len(idx), h[(k + 1) % m]),
+                         p_idx=idx)
+        bad |= s < 0
+    return np.asarray(idx)[bad]
+
+
+def _pseudo_angle(dx, dy):
+    """A float in ``[0, 4)`` increasing with the direction angle of ``(dx, dy)``."""
+    s = np.abs(dx) + np.abs(dy)
+    p = np.divide(dx, s, out=np.ones_like(s), where=s > 0)
+    return np.where(dy >= 0, 1.0 - p, 3.0 + p)
+
+
+def _fan(ps: PointSet, h):
+    """``(o, rotated vertices, their pseudo-angles, slice table)`` for the fan about a
+    float point ``o`` proved (exactly) strictly left of every edge, the vertices winding
+    once around it (exactly one edge crosses the horizontal through ``o`` upward); or
+    ``None``."""
+    v = ps.values
+    m = len(h)
+    hv = v[h]
+    for o in (hv[[0, m // 3, (2 * m) // 3]].mean(axis=0), hv.mean(axis=0)):
+        o = (float(o[0]), float(o[1]))
+        if not np.all(orient_signs(ps, h, np.roll(h, -1), p_xy=np.repeat([o], m, axis=0)) > 0):
+            continue
+        fy = Fraction(o[1])
+        ys = [ps.exact(int(i))[1] for i in h]
+        if sum(1 for k in range(m) if ys[k] < fy <= ys[(k + 1) % m]) != 1:
+            continue
+        ph = _pseudo_angle(hv[:, 0] - o[0], hv[:, 1] - o[1])
+        start = int(np.argmin(ph))
+        rot = np.roll(h, -start)
+        ph = np.roll(ph, -start)
+        nb = 4 * m
+        tbl = np.searchsorted(ph, np.arange(nb) * (4.0 / nb), side="right") - 1
+        return o, rot, ph, tbl.astype(np.intp)
+    return None
+
+
+def _fan_rest(ps: PointSet, fan):
+    """The points not proved inside their fan triangle by the float filter, and the wedge
+    each was tried in (compiled for large data; the numpy twin decides the same)."""
+    o, rot, ph, tbl = fan
+    v = ps.values
+    e = ps.representation_error()
+    hx, hy = v[rot, 0], v[rot, 1]
+    kern = kernels(ps.n)
+    if kern is not None:
+        g = int(min(512, max(16, np.sqrt(ps.n) / 2)))
+        return kern.fan_rest(v, hx, hy, rot, ph, tbl, o[0], o[1], e, U,
+                             np.array(ps.bbox(), dtype=np.float64), g)
+    m = len(rot)
+    n = ps.n
+    a = _pseudo_angle(v[:, 0] - o[0], v[:, 1] - o[1])
+    k = np.searchsorted(ph, a, side="right") - 1
+    k[k < 0] = m - 1
+    k1 = (k + 1) % m
+    i = np.arange(n)
+    vertex = (rot[k] == i) | (rot[k1] == i)
+    x, y = v[:, 0], v[:, 1]
+    ox, oy = np.full(n, o[0]), np.full(n, o[1])
+    ok = ((_orient_filter(ox, oy, hx[k], hy[k], x, y, e) > 0)
+          & (_orient_filter(hx[k], hy[k], hx[k1], hy[k1], x, y, e) > 0)
+          & (_orient_filter(hx[k1], hy[k1], ox, oy, x, y, e) > 0))
+    rest = np.flatnonzero(~(ok | vertex))
+    return rest, k[rest]
+
+
+def _orient_filter(ax, ay, bx, by, px, py, e):
+    """Signs of ``(b - a) x (p - a)`` by the float filter of :func:`orient_signs` (every
+    coordinate within ``e`` of its exact value): +1 / -1 proved, 0 undecided."""
+    ex, ey = bx - ax, by - ay
+    qx, qy = px - ax, py - ay
+    t1, t2 = ex * qy, ey * qx
+    det = t1 - t2
+    ea = 2 * e + U * np.maximum(np.abs(ex), np.abs(ey))
+    eq = 2 * e + U * np.maximum(np.abs(qx), np.abs(qy))
+    bound = 1.01 * (ea * (np.abs(qx) + np.abs(qy)) + eq * (np.abs(ex) + np.abs(ey))
+                    + 2 * ea * eq + 4 * U * (np.abs(t1) + np.abs(t2)))
+    return np.where(det > bound, 1, np.where(det < -bound, -1, 0)).astype(np.int8)
 
 
 def disc_intervals(a, b, centres, rho):

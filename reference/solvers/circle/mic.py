@@ -14,10 +14,12 @@ import math
 import numpy as np
 
 from reference._errors import InvalidInputError
-from reference.exact.numbers import exact_text
+from reference.exact.numbers import exact_text, U
+from reference.exact.passes import radial_extremes
 from reference.exact.points import PointSet
 from reference.solvers.circle.common import circle_points, CircleResult, subset_choices
 from reference.solvers.circle.lsc import least_squares_circle
+from reference.solvers.passes import _kernels
 from reference.verifier.certificate import Certificate, verify
 from reference.verifier.circle import slack_of
 from reference.verifier.circle_geometry import (candidate_centres, exact_candidate_centre,
@@ -28,23 +30,63 @@ from reference.verifier.circle_mic import disc_intervals, exact_in_hull, hull_ou
 
 # ---------------------------------------------------------------------------------- MIC
 
-def _convex_hull_exact(ps: PointSet) -> list[int]:
-    """Counter-clockwise strictly convex hull (indices), float prefilter by qhull and an
-    exact repair: Andrew's monotone chain with exact orientation on the candidates."""
-    from scipy.spatial import ConvexHull
-    v = ps.values
+def _convex_hull_exact(ps: PointSet, inside=None) -> list[int]:
+    """Counter-clockwise strictly convex hull (indices): candidates from a float prefilter
+    (qhull, or for large data one compiled pass of many-direction Akl-Toussaint about the
+    point ``inside`` of the hull), Andrew's monotone chain on them (compiled with the float
+    orientation filter, or exact), then the exact check that every point is in it; points
+    outside join the candidates."""
+    k = _kernels(ps.n)
     cand = None
-    try:
-        h = ConvexHull(v)
-        cand = set(int(i) for i in h.vertices)
-    except Exception:  # qhull refuses degenerate input; fall back to all points
-        cand = set(range(ps.n))
+    if k is not None and inside is not None:
+        cand = k.fan_candidates(ps.values, float(inside[0]), float(inside[1]),
+                                max(64, min(1 << 16, ps.n // 64)))
+        for _ in range(3):
+            hull = _fast_chain(ps, cand, k)
+            if hull is None:
+                break
+            outside = hull_outside(ps, hull)
+            if not outside.size:
+                return hull
+            cand = np.union1d(cand, outside)
+    if cand is None:
+        from scipy.spatial import ConvexHull
+        try:
+            cand = ConvexHull(ps.values).vertices
+        except Exception:  # qhull refuses degenerate input; fall back to all points
+            cand = np.arange(ps.n)
+    cand = set(int(i) for i in cand)
     while True:
         hull = _monotone_chain(ps, sorted(cand))
         outside = hull_outside(ps, hull)
         if not outside.size:
             return hull
         cand = set(hull) | set(int(i) for i in outside)
+
+
+def _fast_chain(ps: PointSet, cand, k):
+    """The compiled monotone chain on the candidates (float-sorted, float duplicates
+    dropped), or ``None`` when a turn was undecided in floats or the result is not proved
+    strictly convex (then the exact chain decides)."""
+    v = ps.values[cand]
+    order = np.lexsort((v[:, 1], v[:, 0]))
+    v = v[order]
+    keep = np.ones(len(v), dtype=bool)
+    keep[1:] = np.any(v[1:] != v[:-1], axis=1)
+    if not ps.exact_floats and not keep.all():
+        return None  # distinct decimals may share a float
+    idx = np.asarray(cand)[order][keep]
+    v = v[keep]
+    if len(idx) < 3:
+        return None
+    pos, unsure = k.monotone_chain(np.ascontiguousarray(v[:, 0]), np.ascontiguousarray(v[:, 1]),
+                                   ps.representation_error(), U)
+    if unsure or len(pos) < 3:
+        return None
+    h = idx[pos]
+    if not np.all(orient_signs(ps, h, np.roll(h, -1), p_idx=np.roll(h, -2)) > 0):
+        return None
+    return [int(i) for i in h]
 
 
 def _monotone_chain(ps: PointSet, idx):
@@ -116,43 +158,31 @@ def maximum_inscribed_circle(points, *, max_exchanges: int = 200) -> CircleResul
     """
     pr = circle_points(points)
     ps = pr.ps
-    hull = _convex_hull_exact(ps)
+    hull = _convex_hull_exact(ps, inside=pr.centroid)
     lsc = least_squares_circle(ps)
     if hull_outside(ps, hull, pts_xy=[lsc.center]).size or _on_hull_boundary(ps, hull, lsc.center):
         raise InvalidInputError(
             "points: the least-squares centre is not inside the convex hull of the points "
             "(they cover less than half a turn); a maximum inscribed circle is not meaningful")
-    q = pr.local(np.arange(ps.n))
-    x = np.ascontiguousarray(q[:, 0])
-    y = np.ascontiguousarray(q[:, 1])
-    o, s = pr.centroid, pr.scale
-    cl = ((lsc.center[0] - o[0]) / s, (lsc.center[1] - o[1]) / s)
-    # start: the nearest point in each of 12 angular sectors about the LSC centre
-    ang = np.arctan2(y - cl[1], x - cl[0])
-    d2 = (x - cl[0]) ** 2 + (y - cl[1]) ** 2
-    sector = np.floor((ang + np.pi) / (2 * np.pi) * 12).astype(int) % 12
-    sub = set()
-    for k in range(12):
-        m = np.flatnonzero(sector == k)
-        if m.size:
-            sub.add(int(m[np.argmin(d2[m])]))
-    hq = q[hull]
+    sub = _start_subset(pr, lsc.center)
+    hq = pr.local(hull)
     nit = 0
     best = None
     for nit in range(1, max_exchanges + 1):
-        best = _mic_best_vertex(q, sorted(sub), hq)
+        ss = sorted(sub)
+        S = pr.local(ss)
+        best = _mic_best_vertex(S, hq)
         if best is None:
             raise InvalidInputError("points: no Voronoi vertex of the subset lies inside the "
                                     "hull; a maximum inscribed circle is not meaningful")
         cen, r_s, how = best
-        dd = (x - cen[0]) ** 2 + (y - cen[1]) ** 2
-        i_near = int(np.argmin(dd))
+        _, _, d2_near, i_near = radial_extremes(pr.v, *pr.to_global(cen))
         new = set()
-        if math.sqrt(dd[i_near]) < r_s * (1 - 1e-13) and i_near not in sub:
+        if math.sqrt(d2_near) < r_s * pr.scale * (1 - 1e-13) and i_near not in sub:
             new.add(i_near)
         if not new:
             # coverage of the hull edges by single discs of radius r_s
-            new = _uncovered_edge_ends(q, sorted(sub), hull, r_s) - sub
+            new = _uncovered_edge_ends(S, hq, hull, r_s) - sub
             if not new:
                 break
         sub |= new
@@ -182,6 +212,24 @@ def maximum_inscribed_circle(points, *, max_exchanges: int = 200) -> CircleResul
     return CircleResult("MIC", center, r_in, r_in, r_out, r_out - r_in, (), inner, cert, ver,
                         nit, f"{nit} exchanges, subset of {len(subset)} points, hull of "
                              f"{len(hull)} vertices", center_exact=tuple(C))
+
+
+def _start_subset(pr, centre, sectors: int = 12):
+    """The nearest point to ``centre`` in each of ``sectors`` angular sectors about it."""
+    k = _kernels(pr.ps.n)
+    if k is not None:
+        got = k.sector_nearest(pr.v, float(centre[0]), float(centre[1]), sectors)
+        return set(int(i) for i in got if i >= 0)
+    x, y = pr.x - centre[0], pr.y - centre[1]
+    ang = np.arctan2(y, x)
+    d2 = x * x + y * y
+    sector = np.floor((ang + np.pi) / (2 * np.pi) * sectors).astype(int) % sectors
+    sub = set()
+    for j in range(sectors):
+        m = np.flatnonzero(sector == j)
+        if m.size:
+            sub.add(int(m[np.argmin(d2[m])]))
+    return sub
 
 
 def _exact_mic_centre(ps: PointSet, sub, hull, how):
@@ -216,18 +264,17 @@ def _point_in_poly_float(poly, p):
     return bool(np.all(cr >= 0))
 
 
-def _mic_best_vertex(q, sub, hq):
+def _mic_best_vertex(S, hq):
     """The centre in the hull polygon ``hq`` with the largest empty circle for the subset
-    ``q[sub]``: the best Voronoi vertex of the subset inside the hull, or a point where a
-    perpendicular bisector of two subset points crosses a hull edge (the maximum of the
+    ``S`` (local coordinates): the best Voronoi vertex of the subset inside the hull, or a
+    point where a perpendicular bisector of two subset points crosses a hull edge (the maximum of the
     nearest-point distance restricted to an edge lies at such a crossing or an end point,
     and an end point, being a data point, has distance 0).  Only edges longer than twice the
     interior value can hold a better point: along an edge the distance to the nearer end
     point is at most half its length."""
     from reference.exact.interval import Interval
-    S = q[sub]
     X, Y = Interval(S[:, 0]), Interval(S[:, 1])
-    tri, _ = mzc_candidate_ids(len(sub))
+    tri, _ = mzc_candidate_ids(len(S))
     CX, CY = candidate_centres(X, Y, tri, np.empty((0, 4), np.intp))
     lo, hi = nearest_bounds(CX, CY, X, Y)
     with np.errstate(invalid="ignore"):
@@ -247,7 +294,7 @@ def _mic_best_vertex(q, sub, hq):
     e = b_pts - a_pts
     long_edges = np.flatnonzero(np.hypot(e[:, 0], e[:, 1]) > 2 * r0)
     if long_edges.size:
-        ii, jj = np.triu_indices(len(sub), 1)
+        ii, jj = np.triu_indices(len(S), 1)
         nrm = S[jj] - S[ii]                      # bisector normal
         mid = 0.5 * (S[jj] + S[ii])
         for k in long_edges:
@@ -280,10 +327,9 @@ def _union_covers(t1, t2):
     return reach >= 1.0
 
 
-def _uncovered_edge_ends(q, sub, hull, r):
-    """End points of hull edges not covered by the union of the discs B(s, r), s in sub."""
-    h = q[hull]
-    sp = q[sub]
+def _uncovered_edge_ends(sp, h, hull, r):
+    """End points of hull edges not covered by the union of the discs ``B(s, r)``, ``s`` in
+    the subset (``sp``, ``h``: the local coordinates of the subset and of the hull)."""
     rr = r * (1 + 1e-12)  # the verifier allows a slack of this order
     inside = ((h[:, None, :] - sp[None, :, :]) ** 2).sum(axis=2) <= rr * rr
     single = np.any(inside & np.roll(inside, -1, axis=0), axis=1)
