@@ -362,6 +362,8 @@ def _scan(data: bytes, body: int, sep: str):
     view, sha = memoryview(data), hashlib.sha256
     digests = b"".join([sha(view[k:k + BLOCK]).digest() for k in range(0, len(data), BLOCK)])
     starts = []
+    # 4 bytes an offset when they fit (a 1e6-row file: 4 MB less than int64)
+    offset = np.int32 if len(data) < 2**31 else np.int64
     max_frac = 0
     empty = False
     pos = body
@@ -390,18 +392,16 @@ def _scan(data: bytes, body: int, sep: str):
             return None
         content = length - (a[np.maximum(line_end - 1, 0)] == 13)
         keep = content > 0
-        starts.append(line_start[keep] + pos)
+        starts.append((line_start[keep] + pos).astype(offset))
         empty = empty or not keep.all()
         blanks = (data.find(b"\r", pos, stop) >= 0 or data.find(b" ", pos, stop) >= 0
                   or data.find(b"\t", pos, stop) >= 0)
         max_frac = max(max_frac, _max_fraction_digits(a, ord(sep), blanks))
         pos = stop
-    starts = np.concatenate(starts) if starts else np.zeros(0, dtype=np.int64)
+    starts = np.concatenate(starts) if starts else np.zeros(0, dtype=offset)
     if starts.shape[0] == 0:
         return None
-    # 4 bytes an offset when they fit (a 2e6-row file: 8 MB less than int64)
-    small = len(data) < 2**31
-    return starts.astype(np.int32 if small else np.int64), digests, -max_frac, empty
+    return starts, digests, -max_frac, empty
 
 
 def _max_fraction_digits(a, sep: int, blanks: bool) -> int:
