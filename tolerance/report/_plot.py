@@ -269,7 +269,7 @@ def polar_svg(geom: PolarGeometry, report, size_mm: float = 92.0) -> str:
     """
     R = size_mm / 2 - 6.0
     h = size_mm / 2
-    foot = 5.0  # the scale line below the plot
+    foot = 7.0  # the two scale lines below the plot
     unit = UNIT_SYMBOLS[report.form_units]
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" id="polar-plot" width="{size_mm}mm" '
            f'height="{size_mm + foot}mm" viewBox="{-h} {-h} {size_mm} {size_mm + foot}" '
@@ -316,9 +316,11 @@ def polar_svg(geom: PolarGeometry, report, size_mm: float = 92.0) -> str:
         out.append(f'<circle class="contact {which}" cx="{x * R:.3f}" cy="{-y * R:.3f}" '
                    f'r="0.8" fill="{fill}" stroke="#1f5fbf" stroke-width="0.3"/>')
     mag = geom.paper_magnification(R, report.units)
-    out.append(f'<text x="{-h + 1}" y="{h + foot - 1.5}" font-size="2.2">rings every '
-               f'{html.escape(_fmt_step(geom.step))} {html.escape(unit)} from the LSC circle; '
-               f'magnification \u00d7{mag:.3g} at this size</text>')
+    out.append(f'<text x="{-h + 1}" y="{h + foot - 4.2}" font-size="2.2">rings every '
+               f'{html.escape(_fmt_step(geom.step))} {html.escape(unit)} from the LSC circle'
+               "</text>")
+    out.append(f'<text x="{-h + 1}" y="{h + foot - 1.4}" font-size="2.2">magnification '
+               f'\u00d7{mag:.3g} at this size ({size_mm:g} mm plot)</text>')
     out.append("</svg>")
     return "\n".join(out)
 

@@ -206,10 +206,10 @@ def evaluation_html(report, w) -> None:
     w("</p>")
     w("</section>")
     geom = polar_geometry(report)
-    hsvg = harmonics_svg(report, width_mm=100.0, height_mm=42.0)
+    hsvg = harmonics_svg(report, width_mm=100.0, height_mm=38.0)
     w('<section><h2>Polar plot' + (" and harmonics" if hsvg else "") + "</h2>")
     w('<div class="plots">')
-    w(polar_svg(geom, report, size_mm=78.0))
+    w(polar_svg(geom, report, size_mm=68.0))
     w('<div class="plot-side">')
     if hsvg:
         w(hsvg)
