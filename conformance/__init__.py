@@ -10,9 +10,9 @@ last digit)
 ISO 10360-6 performance values against maximum permissible errors
     grade_feature, CaseGrade, ParameterGrade, parse_mpe, PARAMETERS
 Generated cases with known answers (circle, line, plane, sphere; LS and MZ; MC of circle
-and sphere)
+and sphere; LS cylinders)
     generate, GeneratedCase, GEN_ELEMENTS, CRITERIA, FAMILIES, MAX_N, min_points,
-    MC_ELEMENTS, MC_FAMILIES
+    MC_ELEMENTS, MC_FAMILIES, CYLINDER_FAMILIES
 Suites on disk (NIST .ds/.fit, CSV, JSON, SHA-256 manifest) and grading on them
     write_suite, read_suite, read_results, grade_suite, suite_files, RESULT_COLUMNS
 Programs under test run per case (a timeout each; failures recorded, never raised)
@@ -25,8 +25,8 @@ from ._catalog import ELEMENTS, SOURCES, Case, cases, check_manifest, data_dir, 
 from ._cases import CircleCase, jywe1999, nist_circle2d
 from ._grade import Grade, digits, grade_lsc, grade_roundness, printed
 from ._performance import PARAMETERS, CaseGrade, ParameterGrade, grade_feature, parse_mpe
-from ._generate import (CRITERIA, FAMILIES, GEN_ELEMENTS, MAX_N, MC_ELEMENTS, MC_FAMILIES,
-                        GeneratedCase, generate, min_points)
+from ._generate import (CRITERIA, CYLINDER_FAMILIES, FAMILIES, GEN_ELEMENTS, MAX_N,
+                        MC_ELEMENTS, MC_FAMILIES, GeneratedCase, generate, min_points)
 from ._suite import (RESULT_COLUMNS, grade_suite, read_results, read_suite, suite_files,
                      write_suite)
 from ._program import ProgramRun, parse_program_output, run_program
@@ -37,6 +37,6 @@ __all__ = ["Case", "cases", "data_dir", "check_manifest", "ELEMENTS", "SOURCES",
            "grade_roundness", "digits", "half_unit", "printed",
            "grade_feature", "CaseGrade", "ParameterGrade", "parse_mpe", "PARAMETERS",
            "generate", "GeneratedCase", "GEN_ELEMENTS", "CRITERIA", "FAMILIES", "MAX_N",
-           "min_points", "MC_ELEMENTS", "MC_FAMILIES", "write_suite", "read_suite",
-           "read_results", "grade_suite", "suite_files", "RESULT_COLUMNS", "run_program", "ProgramRun",
-           "parse_program_output", "render_html"]
+           "min_points", "MC_ELEMENTS", "MC_FAMILIES", "CYLINDER_FAMILIES", "write_suite",
+           "read_suite", "read_results", "grade_suite", "suite_files", "RESULT_COLUMNS",
+           "run_program", "ProgramRun", "parse_program_output", "render_html"]

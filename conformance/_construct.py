@@ -314,6 +314,8 @@ def _ls_reference(mp, element, pts, start):
         k = order[-1] if element == "line" else order[0]
         d = [V[i, k] for i in range(dim)]
         return m, d, None, mp.mpf(0)
+    if element == "cylinder":
+        return _ls_cylinder(mp, pts, start)
     c, r = list(start[0]), start[1]
     step = mp.inf
     for _ in range(80):
@@ -330,6 +332,53 @@ def _ls_reference(mp, element, pts, start):
         if step < mp.mpf(10) ** (-_DPS + 5) * (abs(r) + 1):
             break
     return c, None, r, step
+
+
+def _unit(mp, v):
+    nv = mp.sqrt(mp.fsum(x * x for x in v))
+    return [x / nv for x in v]
+
+
+def _cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def _ls_cylinder(mp, pts, start):
+    """Gauss-Newton for the orthogonal-distance cylinder (ISO 10360-6 / NIST): at each step
+    the frame ``(e1, e2, a)`` of the current axis; the distance ``d = |q| - r`` of a point
+    with ``w = p - c``, ``t = w . a``, ``q = w - t a``, ``u = q / |q|`` has the derivatives
+    ``-u . e_k`` (axis point moved along ``e_k``), ``-t u . e_k`` (axis tilted towards
+    ``e_k`` about ``c``) and ``-1`` (radius).  Returns (axis point nearest the start's
+    point, direction, radius, last step)."""
+    c, a, r = list(start[0]), _unit(mp, list(start[2])), start[1]
+    step = mp.inf
+    for _ in range(80):
+        seed = [mp.mpf(1), 0, 0] if abs(a[0]) < 0.9 else [0, mp.mpf(1), 0]
+        e1 = _unit(mp, _cross(a, seed))
+        e2 = _cross(a, e1)
+        rows, res = [], []
+        for p in pts:
+            w = [p[i] - c[i] for i in range(3)]
+            t = mp.fsum(w[i] * a[i] for i in range(3))
+            q = [w[i] - t * a[i] for i in range(3)]
+            rho = mp.sqrt(mp.fsum(x * x for x in q))
+            u = [x / rho for x in q]
+            ue1 = mp.fsum(u[i] * e1[i] for i in range(3))
+            ue2 = mp.fsum(u[i] * e2[i] for i in range(3))
+            rows.append([-ue1, -ue2, -t * ue1, -t * ue2, -1])
+            res.append(rho - r)
+        J = mp.matrix(rows)
+        dx = mp.lu_solve(J.T * J, -(J.T * mp.matrix(res)))
+        c = [c[i] + dx[0] * e1[i] + dx[1] * e2[i] for i in range(3)]
+        a = _unit(mp, [a[i] + dx[2] * e1[i] + dx[3] * e2[i] for i in range(3)])
+        r += dx[4]
+        step = mp.sqrt(mp.fsum(dx[i] ** 2 for i in range(5)))
+        if step < mp.mpf(10) ** (-_DPS + 5) * (abs(r) + 1):
+            break
+    # the axis point nearest the start's point (a tilt about c moved it along the axis)
+    w = [start[0][i] - c[i] for i in range(3)]
+    t = mp.fsum(w[i] * a[i] for i in range(3))
+    return [c[i] + t * a[i] for i in range(3)], a, r, step
 
 
 def construct_ls(rng, element, family, p):
@@ -367,6 +416,20 @@ def _construct_ls(mp, rng, element, family, p):
             feet.append([c[i] + mp.mpf(R.numerator) / R.denominator * u[i] for i in range(3)])
             normals.append(u)
             J.append([1] + u)
+    elif element == "cylinder":
+        frame = [[mp.mpf(float(x)) for x in row] for row in _random_rotation(rng).T]
+        e1, e2, axis = frame
+        Rm = mp.mpf(R.numerator) / R.denominator
+        length = float(L) * (0.05 if family == "near-degenerate" else 1.0)
+        th0 = rng.uniform(0, 2 * math.pi)
+        for k in range(n):
+            t = rng.uniform(-0.5, 0.5) * length
+            th = th0 + rng.uniform(0, span)
+            u = [mp.cos(th) * e1[i] + mp.sin(th) * e2[i] for i in range(3)]
+            feet.append([c[i] + mp.mpf(t) * axis[i] + Rm * u[i] for i in range(3)])
+            normals.append(u)
+            J.append([1, mp.cos(th), mp.sin(th), mp.mpf(t) * mp.cos(th),
+                      mp.mpf(t) * mp.sin(th)])
     else:
         if element == "line":
             phi = rng.uniform(0, 2 * math.pi)
@@ -398,10 +461,18 @@ def _construct_ls(mp, rng, element, family, p):
     text = [_text(q) for q in rounded]
     mp_pts = [[mp.mpf(q.numerator) / q.denominator for q in row] for row in rounded]
     Rm = mp.mpf(R.numerator) / R.denominator
-    cc, d, r, step = _ls_reference(mp, element, mp_pts, (c, Rm))
+    if element == "cylinder":
+        cc, d, r, step = _ls_reference(mp, element, mp_pts, (c, Rm, axis))
+    else:
+        cc, d, r, step = _ls_reference(mp, element, mp_pts, (c, Rm))
     constructed = {"center": tuple(_mp_text(mp, x) for x in c)}
     ref = {"center": tuple(_mp_text(mp, x) for x in cc)}
-    if element in ("circle", "sphere"):
+    if element == "cylinder":
+        constructed["direction"] = tuple(_mp_text(mp, x) for x in axis)
+        ref["direction"] = tuple(_mp_text(mp, x) for x in d)
+        constructed["radius"] = _mp_text(mp, Rm)
+        ref["radius"] = _mp_text(mp, r)
+    elif element in ("circle", "sphere"):
         constructed["radius"] = _mp_text(mp, Rm)
         ref["radius"] = _mp_text(mp, r)
     else:

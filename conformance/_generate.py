@@ -1,5 +1,5 @@
 """Test data with known answers, deterministic from a seed, for the elements with exact
-solvers (circle, line, plane, sphere).
+solvers (circle, line, plane, sphere), and least-squares cylinders.
 
 Least squares by construction (the null-space method of ISO 10360-6 / Forbes): points are
 placed at signed distances ``e`` from a chosen feature with ``J^T e = 0`` (``J`` the
@@ -31,21 +31,27 @@ from . import _exactgeom as xg
 from ._construct import construct_ls, construct_mc, construct_mz
 
 __all__ = ["GeneratedCase", "generate", "GEN_ELEMENTS", "CRITERIA", "FAMILIES", "MAX_N",
-           "min_points", "MC_ELEMENTS", "MC_FAMILIES"]
+           "min_points", "MC_ELEMENTS", "MC_FAMILIES", "CYLINDER_FAMILIES"]
 
-GEN_ELEMENTS = ("circle", "line", "plane", "sphere")
+_ZONE_ELEMENTS = ("circle", "line", "plane", "sphere")
+#: every generated element (cylinder: LS only, families :data:`CYLINDER_FAMILIES`)
+GEN_ELEMENTS = _ZONE_ELEMENTS + ("cylinder",)
 CRITERIA = ("LS", "MZ", "MC")
-#: the families, and the elements each applies to
+#: the LS and MZ families of circle, line, plane and sphere, and the elements each applies to
 FAMILIES = {
-    "full": GEN_ELEMENTS,
+    "full": _ZONE_ELEMENTS,
     "partial-arc": ("circle", "sphere"),
-    "n-sweep": GEN_ELEMENTS,
-    "form": GEN_ELEMENTS,
-    "offset": GEN_ELEMENTS,
-    "polygon": GEN_ELEMENTS,
-    "outliers": GEN_ELEMENTS,
-    "near-degenerate": GEN_ELEMENTS,
+    "n-sweep": _ZONE_ELEMENTS,
+    "form": _ZONE_ELEMENTS,
+    "offset": _ZONE_ELEMENTS,
+    "polygon": _ZONE_ELEMENTS,
+    "outliers": _ZONE_ELEMENTS,
+    "near-degenerate": _ZONE_ELEMENTS,
 }
+#: the families of LS cylinders (partial-arc: angular sectors; near-degenerate: an axial
+#: length 1/20 of the diameter)
+CYLINDER_FAMILIES = ("full", "partial-arc", "n-sweep", "form", "offset", "outliers",
+                     "near-degenerate")
 #: the elements and families of the minimum circumscribed (MC) criterion
 MC_ELEMENTS = ("circle", "sphere")
 MC_FAMILIES = ("full", "n-sweep", "form", "offset", "polygon", "near-degenerate")
@@ -55,8 +61,11 @@ MAX_N = 100_000
 ARCS = (180, 90, 30)
 _MIN_N = {("circle", "LS"): 4, ("line", "LS"): 3, ("plane", "LS"): 4, ("sphere", "LS"): 5,
           ("circle", "MZ"): 4, ("line", "MZ"): 3, ("plane", "MZ"): 4, ("sphere", "MZ"): 5,
-          ("circle", "MC"): 3, ("sphere", "MC"): 4}
-_CODES = {name: k for k, name in enumerate(GEN_ELEMENTS + CRITERIA + tuple(FAMILIES))}
+          ("circle", "MC"): 3, ("sphere", "MC"): 4, ("cylinder", "LS"): 6}
+# the random stream of a case is keyed by these codes: names added later go at the end so
+# that the cases of the earlier ones stay as they were
+_CODES = {name: k for k, name in enumerate(_ZONE_ELEMENTS + ("LS", "MZ") + tuple(FAMILIES)
+                                           + ("MC", "cylinder"))}
 
 
 def min_points(element: str, criterion: str) -> int:
@@ -133,7 +142,12 @@ def _check(element, criterion, family, count, seed, n):
         if value not in allowed:
             raise InvalidInputError(f"{name} must be one of {', '.join(sorted(allowed))}; "
                                     f"got {value!r}")
-    if element not in FAMILIES[family]:
+    if element == "cylinder":
+        if criterion != "LS" or family not in CYLINDER_FAMILIES:
+            raise InvalidInputError(f"cylinder cases are LS with the families "
+                                    f"{', '.join(sorted(CYLINDER_FAMILIES))}; got "
+                                    f"{criterion!r} {family!r}")
+    elif element not in FAMILIES[family]:
         raise InvalidInputError(f"family {family!r} applies to {', '.join(FAMILIES[family])}; "
                                 f"not to {element!r}")
     if criterion == "MC" and element not in MC_ELEMENTS:
@@ -198,7 +212,9 @@ def generate(element: str, criterion: str, family: str, count: int, seed: int, *
 
     Parameters
     ----------
-    element : {"circle", "line", "plane", "sphere"}
+    element : {"circle", "line", "plane", "sphere", "cylinder"}
+        Cylinder: LS only (the null-space method on the five parameters of an axis and a
+        radius), families :data:`CYLINDER_FAMILIES`.
     criterion : {"LS", "MZ", "MC"}
         Least squares (ISO 10360-6 Gaussian), minimum zone (Chebyshev) or minimum
         circumscribed (circle and sphere; families :data:`MC_FAMILIES`: contacts exactly on

@@ -38,10 +38,11 @@ def printed(value) -> Decimal:
                                           f"float; got {type(value).__name__}")
     if not d.is_finite():
         raise reference.InvalidInputError(f"not a finite number: {value!r}")
-    if abs(d.as_tuple().exponent) > 1000 or abs(d.adjusted()) > 1000:
-        # beyond float64 either way; its half unit would overflow decimal's exponent range
+    if abs(d.as_tuple().exponent) > 100_000 or abs(d.adjusted()) > 100_000:
+        # far beyond float64 (an exact double needs exponents down to -1074 only); its half
+        # unit would leave the exponent range of decimal's context
         raise reference.InvalidInputError(f"not a number in the graded range (decimal "
-                                          f"exponents within +-1000): {value!r}")
+                                          f"exponents within +-100000): {value!r}")
     return d
 
 

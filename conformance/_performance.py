@@ -173,7 +173,9 @@ def grade_feature(case_id: str, element: str, reference: Mapping, result: Mappin
     Parameters
     ----------
     case_id : str
-    element : {"circle", "line", "plane", "sphere"}
+    element : {"circle", "cylinder", "line", "plane", "sphere"}
+        A cylinder is graded as its axis (a line in space: position, orientation) and its
+        radius (size).
     reference, result : Mapping
         Feature parameters as above.
     size : float
@@ -203,9 +205,9 @@ def grade_feature(case_id: str, element: str, reference: Mapping, result: Mappin
     >>> g.parameters["size"].passed, round(g.parameters["size"].excess, 12), g.passed
     (False, 4.5e-07, False)
     """
-    if element not in ("circle", "line", "plane", "sphere"):
-        raise InvalidInputError(f"element must be one of circle, line, plane, sphere; "
-                                f"got {element!r}")
+    if element not in ("circle", "cylinder", "line", "plane", "sphere"):
+        raise InvalidInputError(f"element must be one of circle, cylinder, line, plane, "
+                                f"sphere; got {element!r}")
     unc = dict(uncertainty or {})
     mpe = dict(mpe or {})
     out = {}
@@ -255,7 +257,7 @@ def grade_feature(case_id: str, element: str, reference: Mapping, result: Mappin
         elif "direction" in reference and "direction" not in missing:
             dt, _ = _vec(result["direction"], "direction")
             nt = _norm(dt)
-            if element == "line":  # the part of c_ref - c_test across the tested line
+            if element in ("line", "cylinder"):  # c_ref - c_test across the tested axis
                 value = _cross_norm(diff, dt) / nt
             else:  # plane: along its normal
                 value = abs(sum(a * b for a, b in zip(diff, dt))) / nt

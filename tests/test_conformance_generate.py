@@ -154,7 +154,7 @@ def test_n_from_the_minimum_to_ten_thousand():
 
 
 def test_bad_arguments():
-    for kw, msg in ((dict(element="torus"), "element must be one of circle, line"),
+    for kw, msg in ((dict(element="torus"), "element must be one of circle, cylinder, line"),
                     (dict(family="partial-arc", element="line"), "applies to circle, sphere"),
                     (dict(count=0), "count must be"), (dict(seed=-1), "seed must be"),
                     (dict(n=2), r"n must be an integer in \[4, 100000\]")):
@@ -321,3 +321,51 @@ def test_mc_arguments():
     with pytest.raises(SystemExit):
         main(["conformance", "generate", "--element", "plane", "--criterion", "MC",
               "--family", "full", "--out", "unused"])
+
+
+def test_ls_cylinders_agree_with_the_construction_and_every_published_digit(tmp_path):
+    """Our LS cylinder on the unrounded points against the constructed axis and radius
+    (1e-12 of the size plus the axis point's distance from the origin), and printed to
+    report_decimals on the rounded points, correct to every digit of the 40-digit
+    reference (MPE 0); then a suite of them graded through the CLI."""
+    from conformance import CYLINDER_FAMILIES
+    worst = 0.0
+    for family in CYLINDER_FAMILIES:
+        for case in generate("cylinder", "LS", family, 2, seed=7, n_max=300):
+            before = reference.least_squares_cylinder(reference.validate_points(
+                [list(r) for r in case.unrounded], dim=3))
+            con = case.constructed
+            rc = np.array([float(x) for x in con["center"]])
+            rd = np.array([float(x) for x in con["direction"]])
+            d = np.array(before.axis_direction)
+            off = rc - np.array(before.axis_point)
+            err = max(float(np.linalg.norm(np.cross(off, d))),  # constructed point off axis
+                      float(np.linalg.norm(np.cross(rd, d))) * case.size,
+                      abs(before.radius - float(con["radius"])))
+            scale = case.size + float(np.linalg.norm(rc))
+            assert err <= 1e-12 * scale, (case.id, err / scale)
+            worst = max(worst, err / scale)
+            after = reference.least_squares_cylinder(case.points())
+            k = case.parameters["report_decimals"]
+            res = {"center": [f"{x:.{k}f}" for x in after.axis_point],
+                   "direction": [f"{x:.{k}f}" for x in after.axis_direction],
+                   "radius": f"{after.radius:.{k}f}"}
+            g = grade_feature(case.id, "cylinder", case.reference, res, size=case.size,
+                              uncertainty=case.uncertainty,
+                              mpe=dict.fromkeys(PARAMETERS, 0.0))
+            assert g.passed and list(g.parameters) == ["position", "orientation", "size"], \
+                (case.id, g.message)
+    assert worst > 0
+    with pytest.raises(InvalidInputError, match="cylinder cases are LS"):
+        generate("cylinder", "MZ", "full", 1, seed=0)
+    suite = _suite(tmp_path, "cylinder", "LS", count=2)
+    fit = (suite / "cylinder-LS-full-7-0.fit").read_text().split()
+    assert len(fit) == 7  # NIST cylinder layout: axis point, direction, diameter
+    rows = ["id,center_x,center_y,center_z,direction_x,direction_y,direction_z,radius"]
+    for doc in read_suite(suite)[1]:
+        r = reference.least_squares_cylinder(read_points(suite / f"{doc['id']}.csv", dim=3))
+        rows.append(",".join([doc["id"]] + [repr(x) for x in (*r.axis_point,
+                                                               *r.axis_direction, r.radius)]))
+    (tmp_path / "cyl.csv").write_text("\n".join(rows) + "\n")
+    assert main(["conformance", "grade", str(suite), "--results",
+                 str(tmp_path / "cyl.csv")]) == 0

@@ -14,7 +14,7 @@ __all__ = ["register"]
 
 _HELP = """\
 generate: write COUNT cases with known answers (exact minimum-zone and, for circles and
-spheres, minimum-circumscribed constructions, or least-squares data by the null-space method with references recomputed in 40-digit
+spheres, minimum-circumscribed constructions, or least-squares data (also of cylinders) by the null-space method with references recomputed in 40-digit
 arithmetic) into the new or empty folder --out: NIST .ds/.fit, CSV, JSON per case, and
 manifest.json with the SHA-256 of every file.  Deterministic from --seed.
 
@@ -110,11 +110,15 @@ def _no_action(args) -> int:
 
 
 def _generate(args) -> int:
-    from conformance import (FAMILIES, MC_ELEMENTS, MC_FAMILIES, generate, min_points,
-                             write_suite)
+    from conformance import (CYLINDER_FAMILIES, FAMILIES, MC_ELEMENTS, MC_FAMILIES, generate,
+                             min_points, write_suite)
     from .. import __version__
 
-    if args.element not in FAMILIES[args.family]:
+    if args.element == "cylinder":
+        if args.criterion != "LS" or args.family not in CYLINDER_FAMILIES:
+            args._parser.error(f"--element cylinder is LS only, with the families "
+                               f"{', '.join(CYLINDER_FAMILIES)}")
+    elif args.element not in FAMILIES[args.family]:
         args._parser.error(f"--family {args.family} applies to "
                            f"{', '.join(FAMILIES[args.family])}; not to {args.element}")
     if args.criterion == "MC" and (args.element not in MC_ELEMENTS
