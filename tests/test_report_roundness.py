@@ -282,3 +282,19 @@ def test_polar_plot_of_a_partial_arc_and_of_a_perfect_circle():
     g = polar_geometry(rep)
     assert np.all(np.isfinite(g.profile)) and 0 < g.step
     assert to_pdf(rep).startswith(b"%PDF-")
+
+
+@pytest.mark.skipif(shutil.which("chromium") is None,
+                    reason="headless Chromium (Debian package chromium) is not installed")
+def test_html_prints_in_a_real_browser(capsys, tmp_path):
+    """Chromium renders the page and prints it to at most two A4 pages."""
+    page = tmp_path / "r.html"
+    assert run(capsys, "circle", "--example", "jywe1999", "--tolerance", "0.01",
+               "--harmonics", "8", "--html", str(page))[0] == 0
+    pdf = tmp_path / "print.pdf"
+    subprocess.run(["chromium", "--headless", "--no-sandbox", "--disable-gpu",
+                    "--no-pdf-header-footer", f"--print-to-pdf={pdf}", page.as_uri()],
+                   check=True, timeout=120, capture_output=True)
+    reader, text = _pdf_text(pdf.read_bytes())
+    assert 1 <= len(reader.pages) <= 2
+    assert "Polar plot and harmonics" in text and "conformance proved" in text

@@ -87,8 +87,8 @@ def register(subparsers) -> None:
                    help="write every certificate (and the input's sha256) to OUT.json; "
                         "re-check them with 'tolerance verify OUT.json FILE'")
     p.add_argument("--html", metavar="OUT.html",
-                   help="write a printable one-page HTML report (header, the four circles, "
-                        "contacts, the verification of every certificate, provenance, "
+                   help="write a printable HTML report (header, the four circles, the "
+                        "parameters, the polar plot, contacts, the verification of every certificate, provenance, "
                         "signature lines) to OUT.html")
     p.add_argument("--pdf", metavar="OUT.pdf",
                    help="write the report as PDF (the text report's content, the polar plot "

@@ -1,4 +1,4 @@
-"""The printable one-page HTML roundness report (:func:`to_html`)."""
+"""The printable HTML roundness report (:func:`to_html`)."""
 
 from __future__ import annotations
 
@@ -98,12 +98,13 @@ def _decision_section(report: CircleReport, w) -> None:
 
 
 def to_html(report: CircleReport) -> str:
-    """A self-contained, printable one-page HTML report (no scripts, no external files).
+    """A self-contained, printable HTML report (no scripts, no external files).
 
     Header (part, source, input SHA-256, number of points, date), the four reference
     circles (lengths rounded by the module's rule, identical to :func:`to_text`), the
-    contact points, the verification of every certificate (proved bounds, slack,
-    arithmetic, what was proved), notes, provenance (versions, methods with their
+    ISO 12181-1 parameters and the polar plot with the harmonic chart (inline SVG) when
+    the report has an evaluation, the contact points, the verification of every
+    certificate (proved bounds, slack, arithmetic, what was proved), notes, provenance (versions, methods with their
     ISO 12181-1 clauses, rounding rule) and signature lines.  Every string taken from the
     input or the results is HTML-escaped.
 
