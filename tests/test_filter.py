@@ -7,6 +7,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import reference
 from reference import InvalidInputError
@@ -157,3 +159,35 @@ def test_two_points_at_one_angle_are_refused():
     pts = np.r_[pts, 1.001 * pts[5:6]]
     with pytest.raises(InvalidInputError, match="same angle"):
         closed_profile(pts, (0, 0), 10.0)
+
+
+@given(n=st.integers(16, 300), shift=st.integers(0, 299), upr=st.sampled_from(CUTOFFS_UPR),
+       seed=st.integers(0, 2 ** 32 - 1))
+def test_filter_is_linear_shift_invariant_and_keeps_the_mean(n, shift, upr, seed):
+    """Metamorphic properties of a convolution on the circle: rotating the profile rotates
+    the mean line, the filter is linear, the mean is kept, nothing is amplified."""
+    rng = np.random.default_rng(seed)
+    w, v = rng.normal(0, 1e-3, n), rng.normal(0, 1e-3, n)
+    f = gaussian_filter_closed(w, upr)
+    assert np.allclose(gaussian_filter_closed(np.roll(w, shift), upr), np.roll(f, shift),
+                       rtol=0, atol=1e-17)
+    assert np.allclose(gaussian_filter_closed(2 * w - v, upr),
+                       2 * f - gaussian_filter_closed(v, upr), rtol=0, atol=1e-17)
+    assert abs(f.mean() - w.mean()) < 1e-18
+    assert np.sum(f ** 2) <= np.sum(w ** 2) * (1 + 1e-12)
+
+
+@given(k=st.integers(2, 40), phase=st.floats(-3.1, 3.1), tenth=st.integers(0, 3599))
+def test_harmonic_amplitude_does_not_depend_on_the_orientation(k, phase, tenth):
+    """Rotating a k-lobed part by any angle keeps every amplitude (and shifts the phase
+    by k times the angle).  Angles in 0.1-degree steps plus 0.05: a float turn of 1e-236
+    gives a coordinate below 1e-150, which :func:`reference.validate_points` refuses."""
+    turn = math.radians(tenth / 10 + 0.05)
+    n = 128
+    t = 2 * np.pi * np.arange(n) / n + turn
+    r = 20 + 1e-3 * np.cos(k * (t - turn) + phase)
+    ev = evaluate_roundness(np.c_[r * np.cos(t), r * np.sin(t)], n_harmonics=48)
+    h = ev.harmonics
+    assert h.amplitudes[k - 1] == pytest.approx(1e-3, rel=1e-6)
+    assert math.remainder(h.phases[k - 1] - (phase - k * turn), 2 * math.pi) == \
+        pytest.approx(0, abs=1e-6)
