@@ -189,6 +189,28 @@ def test_dropped_constant_column_keeps_exact_text(tmp_path, fast):
     assert read_points(q, dim=2).projection is not None
 
 
+@pytest.mark.parametrize("j", [0, 1, 2])
+@pytest.mark.parametrize("sep", [",", ";"])
+def test_dropped_column_facts_from_the_bytes(tmp_path, fast, j, sep):
+    from tolerance.report._circle import _resolution
+
+    rng = random.Random(j)
+    rows = []
+    for k in range(3000):
+        r = [f"{rng.uniform(-9, 9):.{rng.randint(0, 7)}f}", f"{rng.uniform(-9, 9):.3f}"]
+        r.insert(j, "-2.50")
+        rows.append(r)
+    p = tmp_path / "c.csv"
+    p.write_text("\n".join(sep.join(r) for r in rows) + "\n\n")
+    ps = read_points(p, dim=2)
+    assert ps.dropped_column == "xyz"[j] and ps.text.same_text(0) is None
+    assert ps.text.points_sha256 is not None and ps.text.exponent is not None
+    full = tuple(ps.text)
+    assert full == tuple(tuple(c for i, c in enumerate(r) if i != j) for r in rows)
+    assert ps.sha256() == PointSet(ps.values, full).sha256()
+    assert _resolution(ps.text) == _resolution(full)
+
+
 # --------------------------------------------------------------------------- exactness
 
 def test_exact_verdict_on_decimals_that_differ_from_their_floats(tmp_path, fast):

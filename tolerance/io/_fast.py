@@ -116,6 +116,8 @@ class DecimalRows(Sequence):
         self.exponent = exponent
         self._blocks = OrderedDict()
         self._lock = threading.Lock()
+        # column -> (its cells all the same text, points_sha256 and exponent without it)
+        self._dropped = {}
 
     def __getstate__(self):  # picklable (a process pool, dask): without the lock and cache
         state = dict(self.__dict__)
@@ -143,8 +145,32 @@ class DecimalRows(Sequence):
         return tuple(cells)
 
     def __iter__(self):
-        for i in range(len(self)):
-            yield self[i]
+        # rows a few thousand at a time from one read of their bytes (blocks checked once)
+        n, sep, cols = len(self), self._sep, self._cols
+        for a in range(0, n, 4096):
+            starts = self._starts[a:a + 4096].tolist()
+            lo = starts[0]
+            buf = self._span(lo, min(self._size, starts[-1] + MAX_LINE + 1), a)
+            e = buf.find(b"\n", starts[-1] - lo)
+            text = buf[:e if e >= 0 else len(buf)].decode("ascii")
+            lines = [t for t in text.split("\n") if t and t != "\r"]
+            if len(lines) != len(starts):  # pragma: no cover - the offsets are the lines'
+                raise AssertionError("row offsets and lines differ")
+            if " " in text or "\t" in text or "\r" in text:
+                rows = [tuple(c.strip() for c in t.split(sep)) for t in lines]
+            else:
+                rows = [tuple(t.split(sep)) for t in lines]
+            if cols is not None:
+                rows = [tuple(r[j] for j in cols) for r in rows]
+            yield from rows
+
+    def _span(self, lo: int, hi: int, i: int) -> bytes:
+        """The bytes ``lo`` to ``hi`` of the file (row ``i`` for messages)."""
+        if self._data is not None:
+            return self._data[lo:hi]
+        k0, k1 = lo // BLOCK, (hi - 1) // BLOCK
+        got = b"".join(self._block(k, i, cache=False) for k in range(k0, k1 + 1))
+        return got[lo - k0 * BLOCK:hi - k0 * BLOCK]
 
     def __eq__(self, other):
         if isinstance(other, (DecimalRows, tuple, list)):
@@ -188,11 +214,39 @@ class DecimalRows(Sequence):
         ('1', '3')
         """
         base = self._cols if self._cols is not None else tuple(range(self._ncols))
+        facts = None
+        if self._cols is None and len(cols) == self._ncols - 1:
+            gone = set(base) - set(cols)
+            facts = self._dropped.get(gone.pop()) if len(gone) == 1 and (
+                list(cols) == sorted(cols)) else None
         new = DecimalRows(self._starts, self._ncols, self._sep.encode(), data=self._data,
                           path=self._path, digests=self._digests, size=self._size,
-                          cols=tuple(base[j] for j in cols))
+                          cols=tuple(base[j] for j in cols),
+                          points_sha256=facts[1] if facts else None,
+                          exponent=facts[2] if facts else None)
         new._blocks, new._lock = self._blocks, self._lock
         return new
+
+    def same_text(self, j: int):
+        """True when every cell of column ``j`` is the same text (then the same decimal),
+        ``None`` when not known without reading every row.
+
+        Parameters
+        ----------
+        j : int
+
+        Returns
+        -------
+        True or None
+
+        Examples
+        --------
+        >>> rows = DecimalRows(np.array([0, 6]), 3, b",", data=b"1,2,0\\n3,4,0\\n")
+        >>> rows.same_text(2), rows.same_text(0)
+        (None, None)
+        """
+        facts = self._dropped.get(j) if self._cols is None else None
+        return True if facts and facts[0] else None
 
     def column(self, j: int) -> list[str]:
         """Every cell of column ``j`` (of the columns kept), in row order.
@@ -228,7 +282,7 @@ class DecimalRows(Sequence):
         e = got.find(b"\n", off)
         return got[off:e if e >= 0 else len(got)]
 
-    def _block(self, k: int, i: int) -> bytes:
+    def _block(self, k: int, i: int, cache: bool = True) -> bytes:
         with self._lock:  # the text may be read from two threads (a background hash)
             got = self._blocks.get(k)
             if got is not None:
@@ -247,10 +301,11 @@ class DecimalRows(Sequence):
                 f"{self._path}: the file changed after it was read (bytes {k * BLOCK} to "
                 f"{k * BLOCK + BLOCK - 1} differ); the decimal text of row {i} cannot be "
                 "recovered: evaluate the file again")
-        with self._lock:
-            self._blocks[k] = got
-            if len(self._blocks) > 64:
-                self._blocks.popitem(last=False)
+        if cache:
+            with self._lock:
+                self._blocks[k] = got
+                if len(self._blocks) > 64:
+                    self._blocks.popitem(last=False)
         return got
 
 
@@ -352,6 +407,10 @@ def parse_fast(data: bytes, *, ds: bool, path: str | None = None):
     else:
         rows = DecimalRows(starts, ncols, sep.encode(), data=data, points_sha256=psha,
                            exponent=exponent)
+    if ncols == 3:  # a constant column may be dropped (dim=2): its facts, while the bytes are here
+        for j in range(3):
+            if values[0, j] == values[:, j].min() == values[:, j].max():
+                rows._dropped[j] = _without_column(data, body, n, sep, j)
     return "text", values, rows, notes
 
 
@@ -497,3 +556,59 @@ def _points_sha256(data: bytes, body: int, n: int, ncols: int, sep: str, empty: 
             first = False
         pos = stop
     return h.hexdigest()
+
+
+def _without_column(data: bytes, body: int, n: int, sep: str, j: int):
+    """``(same, points_sha256, exponent)`` of the text with column ``j`` of three left
+    out: whether its cells are all the same text, and the hash and finest decimal place of
+    the two kept columns; ``(False, None, None)`` (not known: the rows are read) for a
+    body with blanks or CR, or a line without exactly two separators."""
+    unknown = (False, None, None)
+    if any(data.find(c, body) >= 0 for c in (b" ", b"\t", b"\r")):
+        return unknown
+    arr = np.frombuffer(data, dtype=np.uint8)
+    h = hashlib.sha256(f"{n}x2:text:".encode())
+    first, same, max_frac, code = None, True, 0, ord(sep)
+    pos, rows, started = body, 0, False
+    while pos < len(data):
+        stop = min(len(data), pos + _CHUNK)
+        if stop < len(data):
+            stop = data.rfind(b"\n", pos, stop) + 1
+        a = arr[pos:stop]
+        lf = np.flatnonzero(a == 10)
+        start = np.concatenate(([0], lf + 1))
+        end = np.concatenate((lf, [a.shape[0]]))
+        keep = end > start
+        start, end = start[keep], end[keep]
+        seps = np.flatnonzero(a == code)
+        if seps.shape[0] != 2 * start.shape[0]:
+            return unknown
+        seps = seps.reshape(-1, 2)
+        if not (np.all(seps[:, 0] > start) and np.all(seps[:, 1] < end)):
+            return unknown
+        # the cell's bytes and, for the hash, the range cut out with one separator
+        lo = (start, seps[:, 0] + 1, seps[:, 1] + 1)[j]
+        hi = (seps[:, 0], seps[:, 1], end)[j]
+        cut_lo, cut_hi = (lo, seps[:, 0], seps[:, 1])[j], (hi + 1, hi, hi)[j]
+        width = hi - lo
+        if first is None:
+            first = bytes(a[lo[0]:hi[0]])
+        if same:
+            same = bool(np.all(width == len(first))) and bool(np.all(
+                a[lo[:, None] + np.arange(len(first))] == np.frombuffer(first, np.uint8)))
+        marks = np.zeros(a.shape[0] + 1, dtype=np.int8)
+        marks[cut_lo] = 1
+        marks[cut_hi] -= 1
+        kept = a[np.cumsum(marks[:-1], dtype=np.int8) == 0]
+        max_frac = max(max_frac, _max_fraction_digits(kept, code, False))
+        piece = _NEWLINES.sub(b"\n", kept.tobytes().translate(_CANON)).strip(b"\n")
+        if piece:
+            if started:
+                h.update(b"\n")
+            h.update(piece)
+            started = True
+        rows += start.shape[0]
+        pos = stop
+    if rows != n:
+        return unknown
+    return same, h.hexdigest(), -max_frac

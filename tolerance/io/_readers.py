@@ -410,9 +410,11 @@ def _reduce(values, text, dim):
         # equal decimals have equal floats: the text is looked at only when the floats agree
         same = bool(np.all(col == col[0]))
         if same and text is not None:
-            cells = text.column(j) if isinstance(text, _fast.DecimalRows) else (
-                row[j] for row in text)
-            same = len({Decimal(c) for c in cells}) == 1
+            known = text.same_text(j) if isinstance(text, _fast.DecimalRows) else None
+            if not known:
+                cells = text.column(j) if isinstance(text, _fast.DecimalRows) else (
+                    row[j] for row in text)
+                same = len({Decimal(c) for c in cells}) == 1
         if same:
             constant.append(j)
     if len(constant) >= 2:
