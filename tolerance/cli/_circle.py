@@ -287,6 +287,25 @@ def _pdf_options(args, outputs) -> None:
                          'pip install "tolerance[report]"') from None
 
 
+def evaluate_report(args, points):
+    """``(results, report)``: the four references of ``points`` and their
+    :class:`CircleReport` with the options of ``args`` (this command's parsed arguments);
+    ``to_json(report)`` is what ``--json`` prints (also each record of ``tolerance
+    batch``)."""
+    _refuse_polar(args, points)
+    results = evaluate_circles(points)
+    evaluation = evaluate_roundness(points, results, cutoff=args.filter,
+                                    filter_type=args.filter_type or "gaussian",
+                                    n_harmonics=args.harmonics)
+    report = circle_report(results, **describe_input(points), part=args.part,
+                           date=report_date() if (args.html or args.pdf) else None,
+                           units=args.units, evaluation=evaluation,
+                           form_units=args.report_units, tolerance=args.tolerance,
+                           uncertainty=args.uncertainty,
+                           decision_reference=args.decision_reference or "MZC")
+    return results, report
+
+
 def _run(args) -> int:
     if args.part is not None and not (args.html or args.pdf):
         args._parser.error("--part needs --html or --pdf")
@@ -306,17 +325,7 @@ def _run(args) -> int:
     _pdf_options(args, outputs)
     check_fitter_options(args, outputs)
     points = load_input(args)
-    _refuse_polar(args, points)
-    results = evaluate_circles(points)
-    evaluation = evaluate_roundness(points, results, cutoff=args.filter,
-                                    filter_type=args.filter_type or "gaussian",
-                                    n_harmonics=args.harmonics)
-    report = circle_report(results, **describe_input(points), part=args.part,
-                           date=report_date() if (args.html or args.pdf) else None,
-                           units=args.units, evaluation=evaluation,
-                           form_units=args.report_units, tolerance=args.tolerance,
-                           uncertainty=args.uncertainty,
-                           decision_reference=args.decision_reference or "MZC")
+    results, report = evaluate_report(args, points)
     doc = to_json(report)
     fitters = run_fitters(args, points, results["MZC"], outputs)  # heuristic fitters
     if fitters is not None:
