@@ -86,6 +86,27 @@ def paired(cmd_a, cmd_b, repeat: int):
     return min(a), min(b)
 
 
+def _seconds(fn) -> float:
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
+
+
+def _pyarrow_floats(raw: bytes):
+    from tolerance.io import _fast
+
+    body = raw.index(b"\n") + 1  # after the header line
+    return _fast._floats(raw, body, raw.count(b"\n", body), 2, ",")
+
+
+def _pandas_floats(raw: bytes):
+    import io
+
+    import pandas
+
+    return pandas.read_csv(io.BytesIO(raw)).to_numpy()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--sizes", default="1e6", help="comma-separated point counts")
@@ -108,6 +129,10 @@ def main():
     imports = ("import pyarrow, pyarrow.csv, tolerance.cli._circle, tolerance.report, "
                "reference.solvers")
     (_, rss_interp), _ = paired([PY, "-c", imports], [PY, "-c", "pass"], 1)
+    (ta, _), (tpi, _) = paired([PY, "-c", "import pyarrow.csv"], [PY, "-c", "import pandas"],
+                               opt.repeat)
+    print(f"import pyarrow.csv {ta * 1e3:5.0f} ms   import pandas {tpi * 1e3:5.0f} ms "
+          f"(fresh processes)")
     rows = []
     for n in sizes:
         path, P = write_data(folder, n)
@@ -123,6 +148,11 @@ def main():
         tr = time.perf_counter() - t0
         tb = baseline_seconds(ps.values)
         del ps
+        with open(path, "rb") as fh:
+            raw = fh.read()
+        tpa = min(_seconds(lambda: _pyarrow_floats(raw)) for _ in range(opt.repeat))
+        tpd = min(_seconds(lambda: _pandas_floats(raw)) for _ in range(opt.repeat))
+        del raw
         rows.append((n, tc, rc))
         print(f"n={n:>9,}  circle --json {tc:7.2f} s  pandas import+read_csv {tp:5.2f} s  "
               f"ratio {tc / tp:5.2f}x (target <= 3x)")
@@ -131,6 +161,8 @@ def main():
               f"{extra:5.2f}x (target <= 3x)")
         print(f"{'':13}read_points {tr:5.2f} s = {tr / tb:6.0f}x one numpy pass "
               f"({tb * 1e3:.1f} ms, bench/_baseline.py)")
+        print(f"{'':13}floats alone: pyarrow (tolerance's reader) {tpa:5.2f} s, pandas.read_csv "
+              f"{tpd:5.2f} s, after their imports")
     for (n0, t0_, r0), (n1, t1, r1) in zip(rows, rows[1:]):
         print(f"{n0:,} -> {n1:,} points ({n1 / n0:.0f}x): time {t1 / t0_:.1f}x, "
               f"memory above the interpreter {(r1 - rss_interp) / (r0 - rss_interp):.1f}x")
