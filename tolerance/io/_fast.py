@@ -25,6 +25,19 @@ Why the text is right
     kept: the SHA-256 of every ``BLOCK``-byte block is, and a recovered line is taken from
     blocks whose digest is checked again, so the text is the text that was read or an
     error says that the file changed.
+
+What :class:`reference.PointSet` is given, and what it could offer
+    Today's PointSet takes any sequence of rows as ``text`` (it uses ``len``, ``text[i]``
+    and iteration) and :class:`DecimalRows` is one; it asks ``text.exponent_rows()``
+    where a text knows where its exponents are (validation then reads only those rows).
+    :class:`tolerance.LoadedPoints` answers :meth:`~reference.PointSet.sha256` with the
+    digest computed here on the bytes (the same value: ``tests/test_io_fast.py``).  Three
+    additions would make this official rather than a subclass's: a documented text
+    protocol (``__len__``, ``__getitem__(i) -> tuple of str``, optional
+    ``exponent_rows()``); a ``text_sha256`` constructor argument (the hash is an identity
+    check, not part of any proof, so a reader may compute it); and ``exact_many(idx)``,
+    the exact rows of many points at once (a verifier asks ``exact(i)`` point by point:
+    about 660 rows in a 1e6-point circle run, each a separate read of its block).
 """
 
 from __future__ import annotations
