@@ -181,3 +181,46 @@ def test_large_mic_certifies_and_agrees_with_numpy(monkeypatch):
     assert (got.center_exact, got.radius, got.contacts) == \
         (want.center_exact, want.radius, want.contacts)
     assert sorted(got.certificate.witness["hull"]) == sorted(want.certificate.witness["hull"])
+
+
+def test_compensated_least_squares_against_mpmath_and_longdouble(monkeypatch):
+    # the compiled compensated LS frame (large data) against mpmath at 40 digits on the
+    # exact input (2-D line 1e6 from the origin) and against the longdouble path
+    import mpmath
+    import reference
+    rng = np.random.default_rng(8)
+    t = rng.uniform(0.0, 100.0, N)
+    e = 1e-3 * rng.standard_normal(N)
+    th = 0.3
+    p = np.c_[t * np.cos(th) - e * np.sin(th), t * np.sin(th) + e * np.cos(th)] + 1e6
+    t3 = rng.uniform(0.0, 100.0, N)
+    u3 = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
+    q = t3[:, None] * u3 + 1e-3 * rng.standard_normal((N, 3)) + 1000.0
+    uv = rng.uniform(-50.0, 50.0, (N, 2))
+    a, b = np.array([1.0, 0.0, -0.1]), np.array([0.0, 1.0, 0.2])
+    pl = uv[:, :1] * a + uv[:, 1:] * b + 1e-3 * rng.standard_normal((N, 1)) * np.cross(a, b) \
+        + np.array([1000.0, -1000.0, 1000.0])
+    got = (reference.least_squares_line(p), reference.least_squares_line(q),
+           reference.least_squares_plane(pl))
+    assert all("compensated" in g.message for g in got)
+    with mpmath.workdps(40):
+        c = [mpmath.fsum(mpmath.mpf(float(x)) for x in p[:, j]) / N for j in range(2)]
+        Y = [(mpmath.mpf(float(a)) - c[0], mpmath.mpf(float(b)) - c[1]) for a, b in p]
+        S = mpmath.matrix([[mpmath.fsum(y[i] * y[j] for y in Y) for j in range(2)]
+                           for i in range(2)])
+        E, Q = mpmath.eigsy(S)
+        k = 0 if E[0] < E[1] else 1
+        r = [y[0] * Q[0, k] + y[1] * Q[1, k] for y in Y]
+        width = float(max(r) - min(r))
+    assert got[0].straightness == pytest.approx(width, rel=1e-14, abs=0)
+    assert np.allclose(got[0].point, [float(x) for x in c], rtol=1e-15, atol=0)
+    _numpy_path(monkeypatch)
+    want = (reference.least_squares_line(p), reference.least_squares_line(q),
+            reference.least_squares_plane(pl))
+    for g, w in zip(got, want):
+        assert "extended" in w.message
+        assert g.form_error == pytest.approx(w.form_error, rel=1e-13, abs=0)
+        axis = (lambda z: z.normal) if w.normal is not None and len(w.point) == 3 else \
+            (lambda z: z.direction)
+        assert np.abs(np.subtract(axis(g), axis(w))).max() < 1e-13
+        assert np.allclose(g.point, w.point, rtol=1e-14, atol=0)

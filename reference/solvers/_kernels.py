@@ -9,7 +9,10 @@ rather than ``n u``.  Imported by :mod:`reference.solvers.passes` only for large
 
 from __future__ import annotations
 
+from llvmlite import ir
 import numba
+from numba import types
+from numba.core.extending import intrinsic
 import numpy as np
 
 from reference.exact._kernels import _orient, _pseudo
@@ -227,3 +230,183 @@ def sector_nearest(v, cx, cy, nsec):
             bd[b] = d2
             bi[b] = i
     return bi
+
+
+# ----------------------------------------------------------- least squares, compensated
+
+_strict = numba.njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+
+
+@intrinsic
+def _fma(typingctx, a, b, c):
+    """``a * b + c`` rounded once (LLVM's fma: the hardware instruction, or an exact
+    software fallback where there is none)."""
+    sig = types.float64(types.float64, types.float64, types.float64)
+
+    def codegen(context, builder, signature, args):
+        d = ir.DoubleType()
+        fn = builder.module.declare_intrinsic("llvm.fma", [d], ir.FunctionType(d, [d, d, d]))
+        return builder.call(fn, args)
+    return sig, codegen
+
+
+_INLINE = dict(inline="always", cache=True, nogil=True, error_model="numpy", boundscheck=False)
+
+
+@numba.njit(**_INLINE)
+def _two_diff(a, b):
+    """``a - b`` as an exact two-float sum (TwoSum)."""
+    hi = a - b
+    bb = hi - a
+    return hi, (a - (hi - bb)) - (b + bb)
+
+
+@numba.njit(**_INLINE)
+def _dot_dd(h0, l0, h1, l1, h2, l2, a0, a1, a2):
+    """``(h + l) . a`` compensated: exact products (fma) and TwoSum on the large terms,
+    so the result is correct to about ``u |result|`` plus ``u^2 |h| |a|``."""
+    p0 = h0 * a0
+    p1 = h1 * a1
+    p2 = h2 * a2
+    e = _fma(h0, a0, -p0) + _fma(h1, a1, -p1) + _fma(h2, a2, -p2)
+    s = p0 + p1
+    bb = s - p0
+    e += (p0 - (s - bb)) + (p1 - bb)
+    t = s + p2
+    bb = t - s
+    e += (s - (t - bb)) + (p2 - bb)
+    return t + (e + (l0 * a0 + l1 * a1 + l2 * a2))
+
+
+@numba.njit(**_INLINE)
+def _coords(v, i, d, m0, V, ns):
+    """Frame coordinates ``z = (x_i - m0) V`` of row ``i`` (``d`` = 2 or 3 columns): the
+    centred coordinates as exact two-float sums, the last ``ns`` columns of ``V`` (the
+    normals, tiny values beside the data) compensated (:func:`_dot_dd`), the others
+    plain."""
+    h0, l0 = _two_diff(v[i, 0], m0[0])
+    h1, l1 = _two_diff(v[i, 1], m0[1])
+    h2, l2 = 0.0, 0.0
+    if d == 3:
+        h2, l2 = _two_diff(v[i, 2], m0[2])
+    z0 = h0 * V[0, 0] + h1 * V[1, 0]
+    if d == 2:
+        return z0, _dot_dd(h0, l0, h1, l1, 0.0, 0.0, V[0, 1], V[1, 1], 0.0), 0.0
+    z0 += h2 * V[2, 0]
+    if ns == 1:
+        z1 = h0 * V[0, 1] + h1 * V[1, 1] + h2 * V[2, 1]
+    else:
+        z1 = _dot_dd(h0, l0, h1, l1, h2, l2, V[0, 1], V[1, 1], V[2, 1])
+    return z0, z1, _dot_dd(h0, l0, h1, l1, h2, l2, V[0, 2], V[1, 2], V[2, 2])
+
+
+@numba.njit(**_INLINE)
+def _add_sums(s1, s2, a0, a1, a2, q00, q01, q02, q11, q12, q22):
+    s1[0] += a0
+    s1[1] += a1
+    s1[2] += a2
+    s2[0, 0] += q00
+    s2[0, 1] += q01
+    s2[0, 2] += q02
+    s2[1, 1] += q11
+    s2[1, 2] += q12
+    s2[2, 2] += q22
+
+
+@_strict
+def frame_pass(v, m0, V, ns, tau):
+    """One compensated pass in the frame ``V``: ``(sum z, sum z z^T, cand, big)`` with
+    ``z`` of :func:`_coords` (block sums of 512 rows), ``big`` the largest ``|z_b|`` of the
+    axes' coordinates and ``cand`` the rows whose normal
+    coordinate is within ``tau`` of its running max or min (``ns == 1``), or whose distance
+    ``sqrt(z_1^2 + z_2^2)`` from the axis is within ``tau`` of its running max
+    (``ns == 2``): a superset of the rows within ``tau`` of the final extremes."""
+    n, d = v.shape
+    s1 = np.zeros(3)
+    s2 = np.zeros((3, 3))
+    cand = np.empty(n, np.intp)
+    k = 0
+    hi, lo = -np.inf, np.inf
+    big = 0.0
+    for a in range(0, n, 512):
+        a0 = a1 = a2 = q00 = q01 = q02 = q11 = q12 = q22 = 0.0
+        for i in range(a, min(n, a + 512)):
+            z0, z1, z2 = _coords(v, i, d, m0, V, ns)
+            a0 += z0
+            a1 += z1
+            a2 += z2
+            q00 += z0 * z0
+            q01 += z0 * z1
+            q02 += z0 * z2
+            q11 += z1 * z1
+            q12 += z1 * z2
+            q22 += z2 * z2
+            big = max(big, abs(z0), abs(z1) if (d == 3 and ns == 1) else 0.0)
+            if ns == 2:
+                w = np.sqrt(z1 * z1 + z2 * z2)
+                if w > hi:
+                    hi = w
+                keep = w >= hi - tau
+            else:
+                w = z1 if d == 2 else z2
+                if w > hi:
+                    hi = w
+                if w < lo:
+                    lo = w
+                keep = w >= hi - tau or w <= lo + tau
+            if keep:
+                cand[k] = i
+                k += 1
+        _add_sums(s1, s2, a0, a1, a2, q00, q01, q02, q11, q12, q22)
+    s2[1, 0] = s2[0, 1]
+    s2[2, 0] = s2[0, 2]
+    s2[2, 1] = s2[1, 2]
+    return s1[:d].copy(), s2[:d, :d].copy(), cand[:k].copy(), big
+
+
+@_strict
+def frame_residuals(v, m0, V, ns, mu, R):
+    """Over the rows: max and min of ``r_0 = (z - mu) . R[:, 0]`` and max of
+    ``r_0^2 + r_1^2``, ``z`` of :func:`_coords` (``R[:, 1]`` is zero for one normal)."""
+    n, d = v.shape
+    hi, lo, q = -np.inf, np.inf, 0.0
+    for i in range(n):
+        z0, z1, z2 = _coords(v, i, d, m0, V, ns)
+        w0, w1, w2 = z0 - mu[0], z1 - mu[1], (z2 - mu[2]) if d == 3 else 0.0
+        r0 = w0 * R[0, 0] + w1 * R[1, 0] + (w2 * R[2, 0] if d == 3 else 0.0)
+        r1 = w0 * R[0, 1] + w1 * R[1, 1] + (w2 * R[2, 1] if d == 3 else 0.0)
+        hi = max(hi, r0)
+        lo = min(lo, r0)
+        q = max(q, r0 * r0 + r1 * r1)
+    return hi, lo, q
+
+
+@_jit
+def shifted_moments(v):
+    """``(x0, sum (x - x0), sum (x - x0)(x - x0)^T)`` about the first row, 2 or 3 columns
+    (one vectorised pass; a start for the frame, not the result)."""
+    n, d = v.shape
+    s1 = np.zeros(3)
+    s2 = np.zeros((3, 3))
+    x0, y0 = v[0, 0], v[0, 1]
+    w0 = v[0, 2] if d == 3 else 0.0
+    for a in range(0, n, 512):
+        a0 = a1 = a2 = q00 = q01 = q02 = q11 = q12 = q22 = 0.0
+        for i in range(a, min(n, a + 512)):
+            p = v[i, 0] - x0
+            q = v[i, 1] - y0
+            r = (v[i, 2] - w0) if d == 3 else 0.0
+            a0 += p
+            a1 += q
+            a2 += r
+            q00 += p * p
+            q01 += p * q
+            q02 += p * r
+            q11 += q * q
+            q12 += q * r
+            q22 += r * r
+        _add_sums(s1, s2, a0, a1, a2, q00, q01, q02, q11, q12, q22)
+    s2[1, 0] = s2[0, 1]
+    s2[2, 0] = s2[0, 2]
+    s2[2, 1] = s2[1, 2]
+    return v[0].copy(), s1[:d].copy(), s2[:d, :d].copy()

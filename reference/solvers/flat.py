@@ -428,3 +428,81 @@ def total_least_squares(ps: PointSet):
     V = V[:, order]
     V = _orthonormalise(V)
     return tuple(float(ci) for ci in c), Y, V, ev[order]
+
+
+def compensated_least_squares(ps: PointSet, n_normals: int):
+    """The least-squares frame of a large point set in float64 with compensated passes
+    (compiled), as accurate as :func:`total_least_squares` in ``longdouble``.
+
+    1. One vectorised pass of moments about the first point: the float mean ``m0`` and
+       scatter matrix, whose eigenvectors (``numpy.linalg.eigh``, largest eigenvalue
+       first) are the start frame ``V``.
+    2. One compensated pass: the coordinates ``z = (x - m0) V`` of every point, the centred
+       coordinates as exact two-float sums and the ``n_normals`` last (small) coordinates
+       as compensated dot products (TwoSum, TwoProduct by fma), and their sums
+       ``sum z``, ``sum z z^T``; so ``S = sum z z^T - n mu mu^T`` in the frame is nearly
+       diagonal with accurate small entries, and each normal ``s`` is turned towards each
+       axis ``b`` by the Jacobi angle ``theta = S_bs / (S_bb - S_ss)`` (first order; the
+       pass is repeated while some ``|theta| > 1e-10``).  The same pass keeps the rows
+       within ``tau`` of the extremes of the normal coordinate (of the distance from the
+       axis, for a 3-D line).
+    3. The residuals along the turned normals, ``r = (z_s - mu_s) - sum_b theta_bs (z_b -
+       mu_b)``, never rounded to the size of the data: on the kept rows when
+       ``tau >= 2 (|theta| E + |mu_s|)`` (``E`` the largest ``|z_b - mu_b|``), which proves
+       the extremes are among them; else in one more pass.
+
+    Returns ``(centroid, V (columns: axes first, normals last, float64), (r_max, r_min,
+    max r_0^2 + r_1^2))``, or ``None`` for small data (no compiled kernels) or when the
+    eigenvalues are too close for the refinement to settle (the caller then uses
+    :func:`total_least_squares`).
+    """
+    from reference.solvers.passes import _kernels
+    k = _kernels(ps.n)
+    if k is None:
+        return None
+    v = ps.values
+    n, d = v.shape
+    x0, s1, s2 = k.shifted_moments(v)
+    m0 = x0 + s1 / n
+    w, V = np.linalg.eigh(s2 - np.outer(s1, s1) / n)
+    V = np.ascontiguousarray(V[:, np.argsort(-w, kind="stable")])
+    big_i, small_i = np.arange(d - n_normals), np.arange(d - n_normals, d)
+    tau = 1e-10 * math.sqrt(max(float(w.max()), 0.0) / n)  # 1e-10 of the rms size
+    for _ in range(4):
+        s1, s2, cand, big = k.frame_pass(v, m0, V, n_normals, tau)
+        mu = s1 / n
+        S = s2 - n * np.outer(mu, mu)
+        theta = np.zeros((d, d))
+        for s in small_i:
+            for b in big_i:
+                gap = S[b, b] - S[s, s]
+                if not gap > 0:
+                    return None
+                theta[b, s] = S[b, s] / gap
+        if np.abs(theta).max() <= 1e-10:
+            break
+        V = np.ascontiguousarray(_orthonormalise(V + _turn(V, theta)))
+    else:
+        return None
+    R = np.zeros((d, 2))
+    for j, s in enumerate(small_i):
+        R[s, j] = 1.0
+        R[big_i, j] = -theta[big_i, s]
+    E = (big + np.abs(mu).max()) * 1.01
+    if tau >= 2 * (np.abs(theta).sum() * E + np.abs(mu[small_i]).sum() * (n_normals == 2)):
+        got = k.frame_residuals(np.ascontiguousarray(v[cand]), m0, V, n_normals, mu, R)
+    else:
+        got = k.frame_residuals(v, m0, V, n_normals, mu, R)
+    axes = V + _turn(V, theta)
+    axes = axes / np.sqrt((axes * axes).sum(axis=0))
+    return m0 + V @ mu, axes, tuple(float(t) for t in got)
+
+
+def _turn(V, theta):
+    """First-order Jacobi turn of the frame: normal ``s`` by ``-theta_bs`` towards axis
+    ``b`` and ``b`` by ``+theta_bs`` towards ``s`` (the change of the columns)."""
+    dV = np.zeros_like(V)
+    for b, s in zip(*np.nonzero(theta)):
+        dV[:, s] -= theta[b, s] * V[:, b]
+        dV[:, b] += theta[b, s] * V[:, s]
+    return dV

@@ -22,6 +22,7 @@ exactly: :func:`minimum_zone_line` returns a feasible cylinder (a locally minima
 from __future__ import annotations
 
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
@@ -30,7 +31,8 @@ from reference.exact.numbers import sqrt_float
 from reference.exact.points import PointSet, validate_points
 from reference.solvers.flat import (exchange, extreme_indices, find_basis, fixed_zone,
                                     mid_point, mid_point_exact, point_claim,
-                                    sample_normal_extremes, total_least_squares, unit_float)
+                                    sample_normal_extremes, total_least_squares, unit_float,
+                                    compensated_least_squares)
 from reference.verifier.certificate import Certificate, Verdict, Verification, verify
 from reference.verifier.flat_claims import exact_dot
 from reference.verifier.flat_geometry import axis_normal
@@ -208,8 +210,19 @@ def least_squares_line(points) -> LineResult:
     ((1.0, 0.5), (1.0, 0.0), 1.0)
     """
     ps = _line_points(points, (2, 3))
-    c, Y, V, _ = total_least_squares(ps)
     d = ps.dim
+    fast = compensated_least_squares(ps, d - 1)
+    if fast is not None:
+        c, V, (r_hi, r_lo, q) = fast
+        u = V[:, 0]
+        if u[int(np.argmax(np.abs(u)))] < 0:
+            u = -u
+        width = r_hi - r_lo if d == 2 else 2 * math.sqrt(q)
+        normal = (float(-u[1]), float(u[0])) if d == 2 else None
+        return LineResult("LS", tuple(float(t) for t in c), tuple(float(t) for t in u), normal,
+                          width, message="orthogonal least squares (compensated float64 "
+                                         "frame and residuals)")
+    c, Y, V, _ = total_least_squares(ps)
     u = V[:, 0]
     k = int(np.argmax(np.abs(u.astype(np.float64))))
     if u[k] < 0:

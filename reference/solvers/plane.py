@@ -24,7 +24,7 @@ from reference.exact.numbers import sqrt_float
 from reference.exact.points import PointSet, validate_points
 from reference.solvers.flat import (exchange, extreme_indices, find_basis, mid_point_exact,
                                     point_claim, sample_normal_extremes, total_least_squares,
-                                    unit_float)
+                                    unit_float, compensated_least_squares)
 from reference.solvers.line import AXES, axis_of, fixed_result, require_distinct
 from reference.verifier.certificate import Certificate, Verdict, Verification, verify
 
@@ -208,6 +208,15 @@ def least_squares_plane(points) -> PlaneResult:
     ((0.5, 0.5, 0.0), (0.0, 0.0, 1.0), 0.2)
     """
     ps, _ = _plane_points(points)
+    fast = compensated_least_squares(ps, 1)
+    if fast is not None:
+        c, V, (r_hi, r_lo, _) = fast
+        nrm = V[:, 2]
+        if nrm[int(np.argmax(np.abs(nrm)))] < 0:
+            nrm = -nrm
+        return PlaneResult("LS", tuple(float(t) for t in c), tuple(float(x) for x in nrm),
+                           r_hi - r_lo, message="orthogonal least squares (compensated "
+                                                "float64 frame and residuals)")
     c, Y, V, _ = total_least_squares(ps)
     nrm = V[:, 2]
     k = int(np.argmax(np.abs(nrm.astype(np.float64))))
