@@ -50,22 +50,16 @@ def file_sha256(path) -> str:
 def _defaults(feature: str):
     """The option values of ``tolerance <feature> FILE`` given no option (its own parser's
     defaults, so that a batch evaluates exactly what the single command does)."""
-    from ..cli._main import build_parser
-    return build_parser().parse_args([feature, "FILE"])
+    from ..cli._main import _parser_for
+    return _parser_for([feature]).parse_args([feature, "FILE"])
 
 
 def _circle(path):
-    from ..cli._circle import _refuse_polar, evaluate_circles, exit_status
+    from ..cli._circle import evaluate_report, exit_status
     from ..io import read_points
-    from ..report import circle_report, describe_input, to_json
+    from ..report import to_json
     args = _defaults("circle")
-    points = read_points(path, dim=2)
-    _refuse_polar(args, points)
-    results = evaluate_circles(points)
-    report = circle_report(results, **describe_input(points), part=args.part, date=None,
-                           units=args.units, form_units=args.report_units,
-                           tolerance=args.tolerance, uncertainty=args.uncertainty,
-                           decision_reference=args.decision_reference or "MZC")
+    _, report = evaluate_report(args, read_points(path, dim=2))
     return to_json(report), exit_status(report, strict=args.strict)
 
 

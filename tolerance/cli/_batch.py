@@ -15,7 +15,10 @@ from ._element import _positive_int  # 1 to 1000
 from ._main import EXIT_OK
 from ._progress import progress_bar
 
-__all__ = ["register"]
+__all__ = ["register", "default_summary", "CONNECT_TIMEOUT"]
+
+#: seconds to wait for a dask scheduler (--scheduler ADDRESS)
+CONNECT_TIMEOUT = 30
 
 _HELP = """\
 Evaluate many files of points with one feature, each exactly as 'tolerance FEATURE FILE
@@ -43,8 +46,9 @@ exit codes: 0 every file's command would exit 0; otherwise the largest exit code
 files (3 invalid input, 4 not certified; 1 an unexpected error, recorded); 2 usage error;
 3 invalid input of the batch itself (a pattern matching no file, an existing --out or
 --summary without --resume or --force, a results file this command did not write, an
-output path that is a link, directory or device); 130 interrupted (the lines written are
-kept).
+output path that is a link, directory or device, a scheduler that cannot be reached, a
+worker process or the cluster lost during the run); 130 interrupted.  The lines written
+before an error or an interruption are kept: continue with --resume.
 """
 
 
@@ -113,7 +117,8 @@ def _client(args):
     if args.scheduler == "local":
         return local_cluster(args.jobs or 2)
     try:
-        return distributed.Client(args.scheduler, timeout=30, set_as_default=False)
+        return distributed.Client(args.scheduler, timeout=CONNECT_TIMEOUT,
+                                  set_as_default=False)
     except (OSError, ValueError, TypeError) as exc:  # TimeoutError is an OSError
         from reference import InvalidInputError
         raise InvalidInputError(f"--scheduler {args.scheduler}: cannot connect: "
@@ -179,6 +184,12 @@ def _run(args) -> int:
                 print(f"tolerance batch: interrupted; {len(codes)} of {len(paths)} files "
                       f"in {args.out} (continue with --resume)", file=sys.stderr)
                 return 130
+            except Exception as exc:
+                if not _lost_worker(exc):
+                    raise
+                raise InvalidInputError(
+                    f"a worker was lost ({type(exc).__name__}: {exc}); {len(codes)} of "
+                    f"{len(paths)} files are in {args.out}: continue with --resume") from None
             finally:
                 bar.close()
     outputs.put("--summary", summary_csv(read_results(args.out)))
@@ -191,6 +202,14 @@ def _run(args) -> int:
     sys.stdout.write(f"{len(paths)} files ({len(todo)} evaluated, {skipped} already in "
                      f"{args.out}): {parts}; summary in {summary}\n")
     return max(codes.values(), default=EXIT_OK)
+
+
+def _lost_worker(exc) -> bool:
+    """A worker process that died (killed, out of memory) or a cluster that went away:
+    the work is lost, not the results written."""
+    from concurrent.futures.process import BrokenProcessPool
+    return isinstance(exc, (BrokenProcessPool, OSError)) or \
+        type(exc).__name__ in ("KilledWorker", "CommClosedError", "FutureCancelledError")
 
 
 def _hash_or_none(func, path):
