@@ -140,6 +140,15 @@ def test_resolution_is_the_finest_decimal_place(fast, tmp_path):
 
 # --------------------------------------------------------------------------- recovery
 
+def test_relative_path_survives_a_chdir(tmp_path, fast, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    with open("rel.csv", "w") as fh:
+        fh.write("x,y\n1.5,2\n-3,0.25\n")
+    ps = read_points("rel.csv")
+    monkeypatch.chdir(tmp_path.parent)
+    assert ps.source == "rel.csv" and ps.text[1] == ("-3", "0.25")
+
+
 def test_rows_are_recovered_from_the_file_and_guarded(tmp_path, fast):
     rows = [(f"{k}.{k % 7}", f"-{k * 3}.25") for k in range(30_000)]  # > one digest block
     p = tmp_path / "big.csv"

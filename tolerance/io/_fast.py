@@ -121,7 +121,8 @@ class DecimalRows(Sequence):
         self._ncols = int(ncols)
         self._sep = sep.decode("ascii")
         self._data = data
-        self._path = path
+        self._path = path  # as given, for messages
+        self._open = os.path.abspath(path) if path is not None else None  # a chdir is harmless
         self._digests = digests
         self._size = len(data) if data is not None else size
         self._cols = tuple(cols) if cols is not None else None
@@ -302,7 +303,7 @@ class DecimalRows(Sequence):
                 self._blocks.move_to_end(k)
                 return got
         try:
-            with open(self._path, "rb") as fh:
+            with open(self._open, "rb") as fh:
                 fh.seek(k * BLOCK)
                 got = fh.read(BLOCK)
         except OSError as exc:
