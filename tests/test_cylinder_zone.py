@@ -49,25 +49,27 @@ def width_about(P, o, a):
     return float(d.max() - d.min())
 
 
+def mzc_along(P, u):
+    """The certified exact 2-D minimum zone of ``P`` projected along ``u`` plus the float
+    projection's rounding (each point moves by at most ~4 u |p|): an upper bound on the
+    minimum-zone cylindricity; ``inf`` when the 2-D MZC is not certified."""
+    u = u / np.linalg.norm(u)
+    t = np.zeros(3)
+    t[int(np.argmin(np.abs(u)))] = 1
+    e1 = np.cross(u, t)
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(u, e1)
+    res = reference.minimum_zone_circle(np.column_stack([P @ e1, P @ e2]))
+    if not res.certified:
+        return np.inf
+    return res.verification.upper_bound + 16 * 2.0 ** -53 * float(np.abs(P).max())
+
+
 def brute_upper(P, a, samples=6, spread=1e-7):
-    """The least exact 2-D minimum zone over directions sampled around ``a``: an upper
-    bound on the minimum-zone cylindricity (certified 2-D MZC only)."""
+    """The least exact 2-D minimum zone over directions sampled around ``a``."""
     rng = np.random.default_rng(0)
-    best = np.inf
-    for k in range(samples):
-        u = a + (0 if k == 0 else spread) * rng.normal(size=3)
-        u = u / np.linalg.norm(u)
-        t = np.zeros(3)
-        t[int(np.argmin(np.abs(u)))] = 1
-        e1 = np.cross(u, t)
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(u, e1)
-        res = reference.minimum_zone_circle(np.column_stack([P @ e1, P @ e2]))
-        if res.certified:
-            # the float projection moves each point by at most ~4 u |p|
-            best = min(best, res.verification.upper_bound
-                       + 16 * 2.0 ** -53 * float(np.abs(P).max()))
-    return best
+    return min(mzc_along(P, a + (0 if k == 0 else spread) * rng.normal(size=3))
+               for k in range(samples))
 
 
 @pytest.mark.parametrize("seed", range(6))

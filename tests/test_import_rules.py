@@ -48,7 +48,7 @@ def trusted_files() -> list[Path]:
              "verifier/flat_geometry.py", "verifier/flat.py", "verifier/line3.py",
              "exact/__init__.py", "verifier/__init__.py",
              "verifier/sphere_geometry.py", "verifier/sphere.py", "verifier/cylinder.py",
-             "exact/_kernels.py"]
+             "exact/_kernels.py", "verifier/cylinder_lp.py"]
     return [ROOT / p for p in order]
 
 

@@ -61,6 +61,7 @@ from reference.exact.numbers import float_down, float_up, MAX_COORDINATE, sqrt_b
 from reference.exact.points import PointSet
 from reference.verifier.certificate import (Certificate, register_verifier, Verdict,
                                             Verification)
+from reference.verifier.cylinder_lp import lp_cell_lower, read_lp
 from reference.verifier.circle import (distinct_indices, mec_exact_lower, mzc_lower_bound,
                                        slack_of)
 from reference.verifier.flat_claims import (check_index, check_indices, claim_field,
@@ -189,10 +190,13 @@ def covers_faces(cells) -> str | None:
     return None
 
 
-def read_cell(c, n: int):
-    """``(face, level, i, j, X, Y, subset)`` from a witness cell (a list or a mapping)."""
-    if isinstance(c, (str, bytes)) or len(c) != 7:
-        raise CertificateFormatError("a cell is [face, level, i, j, X, Y, subset]")
+def read_cell(c, n: int, mc: bool = False):
+    """``(face, level, i, j, X, Y, subset, lp)`` from a witness cell ``[face, level, i, j, X,
+    Y, subset]`` or, for an LP cell (:mod:`reference.verifier.cylinder_lp`), ``[..., subset,
+    lp]``; ``lp`` is ``None`` for a first-order cell."""
+    if isinstance(c, (str, bytes)) or len(c) not in (7, 8):
+        raise CertificateFormatError("a cell is [face, level, i, j, X, Y, subset] or "
+                                     "[face, level, i, j, X, Y, subset, lp]")
     f, k, i, j = c[0], c[1], c[2], c[3]
     for name, x in (("face", f), ("level", k), ("i", i), ("j", j)):
         if isinstance(x, bool) or not isinstance(x, int):
@@ -202,7 +206,26 @@ def read_cell(c, n: int):
                                      f"(levels 0..{MAX_LEVEL})")
     X, Y = claim_number(c[4], "cell X"), claim_number(c[5], "cell Y")
     sub = check_indices(c[6], n, "cell subset", limit=4 * MAX_CELL_SUBSET)
-    return f, k, i, j, X, Y, sub
+    lp = read_lp(c[7], len(sub), mc) if len(c) == 8 else None
+    return f, k, i, j, X, Y, sub, lp
+
+
+def cell_coordinates(ps: PointSet, cell, o):
+    """The cell's subset in the frame ``(e1, e2, u0)`` of its direction about ``o``, exactly:
+    ``([(x, y, z)], sin_hi, omc_hi)`` with :func:`cell_angle`'s bounds; ``None`` when the
+    cell is too wide for its direction."""
+    f, k, i, j, X, Y, sub = cell[:7]
+    u = stereo_direction(X, Y)
+    ang = cell_angle(u, cell_corners(f, k, i, j))
+    if ang is None:
+        return None
+    e1, e2 = householder_frame(u)
+    out = []
+    for idx in sub:
+        P = ps.exact(idx)
+        r = [P[m] - o[m] for m in range(3)]
+        out.append(tuple(sum(a * b for a, b in zip(r, e)) for e in (e1, e2, u)))
+    return out, ang[0], ang[1]
 
 
 def project_cell(ps: PointSet, cell, o):
@@ -212,24 +235,24 @@ def project_cell(ps: PointSet, cell, o):
     the subset, and a rational ``eps >= max_i (|z_i| sin(d) + |w_i| (1 - cos(d)))`` (module
     docstring); ``None`` when the cell is too wide for its direction.
     """
-    f, k, i, j, X, Y, sub = cell
-    u = stereo_direction(X, Y)
-    ang = cell_angle(u, cell_corners(f, k, i, j))
-    if ang is None:
+    got = cell_coordinates(ps, cell, o)
+    if got is None:
         return None
-    sin_hi, omc_hi = ang
-    e1, e2 = householder_frame(u)
+    pts, sin_hi, omc_hi = got
     xy, eps = [], Fraction(0)
-    for idx in sub:
-        P = ps.exact(idx)
-        r = [P[m] - o[m] for m in range(3)]
-        x = sum(a * b for a, b in zip(r, e1))
-        y = sum(a * b for a, b in zip(r, e2))
-        z = sum(a * b for a, b in zip(r, u))
+    for x, y, z in pts:
         xy.append((x, y))
         e = abs(z) * sin_hi + (sqrt_bounds(x * x + y * y)[1] * omc_hi if omc_hi else 0)
         eps = max(eps, e)
     return xy, eps
+
+
+def lp_lower(ps: PointSet, cell, o, V: float, mc: bool) -> float:
+    """The LP cell's bound (:func:`reference.verifier.cylinder_lp.lp_cell_lower`)."""
+    got = cell_coordinates(ps, cell, o)
+    if got is None:
+        return -math.inf
+    return lp_cell_lower(got[0], cell[7], got[1], got[2], V, mc)
 
 
 def mz_cell_lower(ps: PointSet, cell, o, target: float):
@@ -337,13 +360,14 @@ def _read_cells(wit, n, mc=False):
         raise CertificateFormatError("certificate cells must be a nonempty list")
     if len(cells) > MAX_CELLS:
         return None, f"{len(cells)} cells: more than the verifier's limit of {MAX_CELLS}"
-    out = [read_cell(c, n) for c in cells]
+    out = [read_cell(c, n, mc) for c in cells]
     big = max(len(c[6]) for c in out)
-    work = sum(len(c[6]) ** 4 for c in out)
+    work = sum(len(c[6]) ** (4 if c[7] is None else 2) for c in out)
     if big > MAX_CELL_SUBSET or work > CELL_BUDGET:
         return None, (f"the cells ask for {work} units of work (limit {CELL_BUDGET}, at most "
                       f"{MAX_CELL_SUBSET} points a cell)")
-    circles = sum(math.comb(len(c[6]), 2) + math.comb(len(c[6]), 3) for c in out)
+    circles = sum(math.comb(len(c[6]), 2) + math.comb(len(c[6]), 3) for c in out
+                  if c[7] is None)
     if mc and circles > MC_BUDGET:
         return None, (f"the cells ask for {circles} exact smallest circles (limit "
                       f"{MC_BUDGET})")
@@ -360,16 +384,21 @@ def _too_far(C, R):
     return None
 
 
-def _bracket(kind, ps, cells, lower_of, upper, value_name, details):
+def _bracket(kind, ps, C, cells, lower_of, upper, value_name, details):
     D = ps.extent()
     slack = slack_of(D, upper)
     target = upper - slack
+    while upper - target > slack:  # a cell worth target closes the bracket in floats
+        target = math.nextafter(target, math.inf)
     lower = math.inf
     weakest = None
     exact = 0
     for c in cells:
-        # past the exact budget the cells keep their interval bounds (rigorous, weaker)
-        lb, used = lower_of(c, target if exact < MAX_EXACT_CANDIDATES_TOTAL else -math.inf)
+        if c[7] is not None:
+            lb, used = lp_lower(ps, c, C, target, kind == "MC"), 0
+        else:
+            # past the exact budget the cells keep their interval bounds (rigorous, weaker)
+            lb, used = lower_of(c, target if exact < MAX_EXACT_CANDIDATES_TOTAL else -math.inf)
         exact += used
         if lb < lower:
             lower, weakest = lb, c[:4]
@@ -443,7 +472,7 @@ def verify_cylinder_mz(cert: Certificate, ps: PointSet) -> Verification:
     cells, why = _read_cells(wit, ps.n)
     if cells is None:
         return Verification(Verdict.UNDECIDED, why, upper_bound=upper)
-    return _bracket("MZ", ps, cells, lambda c, t: mz_cell_lower(ps, c, C, t), upper,
+    return _bracket("MZ", ps, C, cells, lambda c, t: mz_cell_lower(ps, c, C, t), upper,
                     "minimum-zone cylindricity", {"pattern": f"{len(outer)}-{len(inner)}"})
 
 
@@ -469,8 +498,8 @@ def verify_cylinder_mc(cert: Certificate, ps: PointSet) -> Verification:
     cells, why = _read_cells(wit, ps.n, mc=True)
     if cells is None:
         return Verification(Verdict.UNDECIDED, why, upper_bound=upper)
-    if max(len(c[6]) for c in cells) > 12:
+    if max((len(c[6]) for c in cells if c[7] is None), default=0) > 12:
         return Verification(Verdict.UNDECIDED, "an MC cell subset has more than 12 points",
                             upper_bound=upper)
-    return _bracket("MC", ps, cells, lambda c, t: mc_cell_lower(ps, c, C), upper,
+    return _bracket("MC", ps, C, cells, lambda c, t: mc_cell_lower(ps, c, C), upper,
                     "minimum circumscribed radius", {})

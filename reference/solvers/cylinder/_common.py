@@ -17,11 +17,16 @@ from reference._errors import InvalidInputError
 from reference.exact.numbers import float_down, float_up, sqrt_bounds
 from reference.exact.points import PointSet, validate_points
 from reference.verifier.circle import slack_of
-from reference.verifier.cylinder import axis_extremes, MAX_CELLS, MAX_LEVEL
+from reference.verifier.cylinder import axis_extremes, MAX_CELL_SUBSET, MAX_CELLS, MAX_LEVEL
+from reference.solvers.cylinder.lp_cells import propose
 
 
 #: starting quadtree level of the cells (16 squares on each of the three faces)
 START_LEVEL = 2
+
+
+#: widest cell (sine of its angular radius) for which an LP cell is tried
+LP_MAX_SIN = 1e-2
 
 
 def prepare(points, name: str = "points") -> PointSet:
@@ -280,7 +285,10 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
     :data:`reference.verifier.cylinder.MAX_CELLS` of them)."""
     max_cells = min(max_cells, MAX_CELLS)
     v = ps.values
-    target = upper - slack_of(ps.extent(), upper)
+    slack = slack_of(ps.extent(), upper)
+    target = upper - slack
+    while upper - target > slack:  # as the verifier: a cell worth target closes the bracket
+        target = math.nextafter(target, math.inf)
     pool = _pool(v, o, a)
     star = _chart(np.asarray(a, float))
     glob = sorted(set(int(i) for i in glob))
@@ -288,12 +296,24 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
     t0 = time.monotonic()
     of = np.array([float(x) for x in C])
 
+    d_claim, _ = distances(v, o, a)
+    order = np.argsort(d_claim)
+    near = order[::-1][:MAX_CELL_SUBSET] if method == "MC" else np.concatenate(
+        [order[::-1][:MAX_CELL_SUBSET // 2], order[:MAX_CELL_SUBSET // 2]])
+    lp_sub = sorted(set(int(t) for t in near))
+    hb = 1e-4 * ps.extent()
+
     def evaluate(f, k, i, j):
         X, Y, u, sin_d = _cell_geometry(f, k, i, j, star)
         if not math.isfinite(sin_d):
             return -math.inf, [f, k, i, j, X, Y, list(glob)]
         sub = _cell_subset(v, pool, glob, u, method, k_sub)
-        return _estimate(v, sub, u, of, sin_d, method), [f, k, i, j, X, Y, sub]
+        lb, cell = _estimate(v, sub, u, of, sin_d, method), [f, k, i, j, X, Y, sub]
+        if lb < target and sin_d < LP_MAX_SIN:
+            got = propose(ps, [f, k, i, j, X, Y, lp_sub], C, method, target, slack, hb)
+            if got is not None and got[0] > lb:
+                return got
+        return lb, cell
 
     heap = []
     side = 1 << START_LEVEL

@@ -10,6 +10,7 @@ import numpy as np
 from reference.exact.numbers import float_up
 from reference.solvers.cylinder._common import (branch_and_bound, exact_axis, near_extremes, prepare,
                                                 root_bounds, slp, start_axis)
+from reference.solvers.cylinder.lp_cells import polish_axis
 from reference.solvers.gaussian.common import signed_unit
 from reference.solvers.results3d import CylinderResult
 from reference.verifier.certificate import Certificate, verify
@@ -61,6 +62,7 @@ def minimum_circumscribed_cylinder(points, *, max_cells: int = 400,
     v = ps.values
     o, a = start_axis(v)
     o, a = slp(v, o, a, "MC")
+    o, a = polish_axis(v, o, a, "MC")
     g, A, C, ext = exact_axis(ps, o, a)
     M, outer, m, _ = ext
     R = root_bounds(M)[1]

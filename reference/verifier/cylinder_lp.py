@@ -1,0 +1,294 @@
+"""Second-order lower bounds of cylinder cells near the optimal axis: the *LP cells*.
+
+The first-order cells of :mod:`reference.verifier.cylinder` lose a displacement linear in
+the cell's angle; near the optimum that forces cells of about ``1e-15`` rad.  An LP cell
+keeps the tilt and the offset of the axis as variables of a linear model whose error is
+quadratic, bounds the model's minimum by a dual vector (weak duality, checked exactly: any
+nonnegative weights give a bound), and handles the unbounded offset by convexity and a
+far-offset exclusion.  Everything below is exact rational arithmetic on the exact input;
+the certificate only proposes the reference offset ``cbar``, the box half-width ``h`` and
+the weights.  docs/cylinders.md ("LP cells") has the same proof with the constants.
+
+**Parameters.**  ``u0`` the cell's rational unit direction, ``e1, e2`` its Householder frame
+(exact), ``o`` the claimed axis point.  For a data point ``p``: ``P = ((p-o).e1 - cbar_x,
+(p-o).e2 - cbar_y)`` and ``w = (p-o).u0``.  Every axis whose direction is in the cell meets
+the plane ``o + span(e1, e2)`` once, at ``o + cbar + delta`` (in the frame), and has direction
+``u0 + tau_1 e1 + tau_2 e2`` with ``|tau| = tan(angle) <= T`` (``T`` the rational bound
+``sin_hi / cos_lo`` of the cell's angle).  With ``Z = P - delta - w tau`` and ``rho = |Z|``
+the exact distance of ``p`` from that axis is (Lagrange's identity in the orthonormal frame)
+
+    ``r^2 = rho^2 - (Z.tau)^2 / (1 + |tau|^2)``,  so  ``kappa rho <= r <= rho``
+
+with ``kappa = 1 - T^2/2 <= 1/sqrt(1 + T^2)``.
+
+**Linear model.**  For every rational ``g`` with ``|g| <= 1`` (Cauchy-Schwarz) ``rho >= g.Z
+=: l(delta, tau)``, globally; for every rational ``m > 0`` (AM-GM) ``rho <= (|Z|^2 + m^2) /
+(2m) = v(delta, tau) + |delta + w tau|^2 / (2m)``, ``v`` affine.  Here ``g ~ P/|P|`` and ``m ~
+|P|``.  So the zone width of the subset ``S`` (MZ) satisfies, for every axis of the cell,
+
+    ``W >= f(delta, tau) - E``,  ``f = max_i kappa l_i - min_j v_j``,
+    ``E <= (sqrt2 |delta|_inf + w_max T)^2 / (2 m_min)``
+
+and the largest distance (MC) ``>= f = max_i kappa l_i`` with no remainder.  ``f`` is convex
+and piecewise affine.
+
+**Dual bound.**  For weights ``y, z >= 0`` normalised to sum 1, ``f >= sum y_i kappa l_i -
+sum z_j v_j`` (an affine function ``a0 + a.theta``), whose minimum over a box is exact:
+``a0 - sum_k |a_k| halfwidth_k``.  This is the LP dual; the weights are the certificate's
+(from HiGHS) and need no check but ``>= 0``.  Five weight vectors: the box ``|delta|_inf <= h,
+|tau|_inf <= T`` (bound ``lam``), and its four faces ``delta_k = +-h`` (least bound ``mb``).
+
+**Outside the box.**  ``F(delta) = min_tau f(delta, tau)`` is convex (partial minimum of a
+convex function over a convex set).  For ``|delta|_inf = s h``, ``s >= 1``, the segment from
+``0`` meets the boundary at ``delta/s``; convexity gives ``F(delta) >= F0 + s (mb - F0)`` with
+``F0 = min(f(0, 0), f(0, tilt)) >= F(0)`` (``tilt`` from the certificate, used only if it is
+in the tilt box).  MZ: ``W >= g(s) = F0 + s (mb - F0) - E(s)``, concave in ``s``, so
+on ``1 <= s <= Smax`` it is at least ``min(g(1), g(Smax))``.  MC: no remainder; if ``mb >=
+F0`` the bound is at least ``mb`` for every ``s >= 1``.
+
+**Far offsets (MZ).**  Let ``V`` be the verifier's target (the claim minus the slack).  For
+a pair ``i, j`` with ``G = P_j - P_i`` and the sector ``sigma delta_k = |delta|_inf``: if an
+axis had ``W <= V``, then ``r_i^2 - r_j^2 <= V (r_i + r_j)``; expanding both sides with
+``Q = P - w tau`` (``|Q| <= |P| + |w| T``), ``|(Z_i.tau)^2 - (Z_j.tau)^2| <= |Q_i - Q_j| T^2
+(|Z_i| + |Z_j|)`` and ``G.delta >= (sigma G_k - |G_other|) |delta|_inf`` gives
+
+    ``|delta|_inf * gamma <= V' q - beta``,  ``gamma = 2(sigma G_k - |G_o|) - 2 sqrt2 |w_j -
+    w_i| T - 2 sqrt2 V'``,  ``V' = V + (|G| + |w_i - w_j| T) T^2``,
+
+with ``q = |P_i| + |P_j| + (|w_i| + |w_j|) T`` and ``beta = (|P_i| - |w_i| T)_+^2 - (|P_j| +
+|w_j| T)^2``.  So when ``gamma > 0`` for one pair in each of the four sectors, no axis of
+the cell with ``|delta|_inf > H = max (V' q - beta) / gamma`` has a width ``<= V``.
+
+**The cell's bound** (MZ) is ``min(lam - E(1), g(1), g(H/h), V)``; (MC) ``min(lam, mb)`` when
+``mb >= F0``.  Bounds over the subset are bounds for all the points (a subset needs no wider
+zone, no larger cylinder; the far-offset pairs are data points).  ``-inf`` (no bound) when
+the cell is too wide (``T > 1/8``), a sector has no pair with ``gamma > 0``, or a number
+leaves the float range.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from collections.abc import Mapping
+import math
+
+from reference._errors import CertificateFormatError
+from reference.exact.numbers import float_down, float_up, sqrt_bounds
+from reference.verifier.flat_claims import claim_number
+
+
+#: a rational upper bound of sqrt(2)
+SQRT2_HI = Fraction(14142135624, 10 ** 10)
+
+
+#: widest tilt bound an LP cell may have (``kappa = 1 - T^2/2`` needs ``T^2 <= 2``)
+MAX_TILT = Fraction(1, 8)
+
+
+#: order of the five weight vectors: the box, then the faces delta_k = sigma h
+FACES = ((0, 1), (0, -1), (1, 1), (1, -1))
+
+
+def _two(obj, what):
+    if isinstance(obj, (str, bytes)) or not hasattr(obj, "__len__") or len(obj) != 2:
+        raise CertificateFormatError(f"LP cell {what} must be two numbers")
+    return claim_number(obj[0], f"LP {what}"), claim_number(obj[1], f"LP {what}")
+
+
+def read_lp(obj, s: int, mc: bool):
+    """``(cbar, h, duals, tilt)`` from a cell's LP part: a mapping with ``center`` (two exact
+    numbers), ``h > 0``, ``duals``, five pairs ``[y, z]`` of nonnegative weights over the
+    cell's subset (``z`` empty for MC), and optionally ``tilt`` (two numbers: a tilt at which
+    ``f(0, tilt)`` bounds ``F(0)``; ignored outside the cell's tilt box).
+
+    Examples
+    --------
+    >>> cb, h, d, t = read_lp({"center": [0, 0.5], "h": 1e-3,
+    ...                        "duals": [[[1, 0], []]] * 5}, 2, True)
+    >>> cb, h == Fraction(1e-3), d[0], t
+    ((Fraction(0, 1), Fraction(1, 2)), True, ((Fraction(1, 1), Fraction(0, 1)), ()), None)
+    """
+    if not isinstance(obj, Mapping):
+        raise CertificateFormatError("a cell's LP part is a mapping {center, h, duals}")
+    cbar = _two(obj.get("center"), "center")
+    tilt = _two(obj["tilt"], "tilt") if "tilt" in obj else None
+    h = claim_number(obj.get("h"), "LP h")
+    if not h > 0:
+        raise CertificateFormatError("LP cell h must be > 0")
+    duals = obj.get("duals")
+    if isinstance(duals, (str, bytes)) or not hasattr(duals, "__len__") or len(duals) != 5:
+        raise CertificateFormatError("LP cell duals must be five [y, z] pairs")
+    out = []
+    for pair in duals:
+        if isinstance(pair, (str, bytes)) or not hasattr(pair, "__len__") or len(pair) != 2:
+            raise CertificateFormatError("LP cell duals must be five [y, z] pairs")
+        ws = []
+        for part, need in zip(pair, (s, 0 if mc else s)):
+            if isinstance(part, (str, bytes)) or not hasattr(part, "__len__") \
+                    or len(part) != need:
+                raise CertificateFormatError(f"LP cell weights: {need} numbers expected")
+            vals = tuple(claim_number(x, "LP weight") for x in part)
+            if any(x < 0 for x in vals):
+                raise CertificateFormatError("LP cell weights must be >= 0")
+            ws.append(vals)
+        out.append(tuple(ws))
+    return cbar, h, tuple(out), tilt
+
+
+def unit_below(x: Fraction, y: Fraction):
+    """A rational ``g`` with ``|g| <= 1`` (exactly) near ``(x, y) / |(x, y)|``; ``(0, 0)``
+    for the origin.
+
+    Examples
+    --------
+    >>> g = unit_below(Fraction(1), Fraction(1)); g[0] ** 2 + g[1] ** 2 <= 1
+    True
+    """
+    fx, fy = float(x), float(y)
+    r = math.hypot(fx, fy)
+    if not (r > 0 and math.isfinite(r)):
+        return Fraction(0), Fraction(0)
+    gx, gy = Fraction(fx / r), Fraction(fy / r)
+    shrink = 1 - Fraction(1, 1 << 50)
+    while gx * gx + gy * gy > 1:
+        gx, gy = gx * shrink, gy * shrink
+    return gx, gy
+
+
+def _affine(terms, weights):
+    """``sum_k weight_k * term_k`` of affine functions ``(a0, (a1..a4))``, weights normalised
+    to sum 1; ``None`` when the weights sum to 0."""
+    tot = sum(weights)
+    if tot == 0:
+        return None
+    a0, a = Fraction(0), [Fraction(0)] * 4
+    for wt, (t0, ta) in zip(weights, terms):
+        if wt:
+            a0 += wt * t0
+            for k in range(4):
+                a[k] += wt * ta[k]
+    return a0 / tot, [x / tot for x in a]
+
+
+def _box_min(aff, h, T, face=None):
+    """Exact minimum of the affine ``aff`` over ``|delta|_inf <= h, |tau|_inf <= T``, or over
+    its face ``delta_k = sigma h`` (``face = (k, sigma)``)."""
+    a0, a = aff
+    val = a0 - T * (abs(a[2]) + abs(a[3]))
+    for k in (0, 1):
+        if face is not None and face[0] == k:
+            val += face[1] * a[k] * h
+        else:
+            val -= h * abs(a[k])
+    return val
+
+
+def _far_offset(pts, V, T):
+    """``H`` such that no axis of the cell with ``|delta|_inf > H`` has a zone width
+    ``<= V`` (module docstring), or ``None`` when a sector has no pair with ``gamma > 0``.
+    ``pts``: exact ``(P_x, P_y, w)`` of the subset."""
+    fl = [(float(x), float(y)) for x, y, _ in pts]
+    H = Fraction(0)
+    for k, sig in FACES:
+        best, pair = -math.inf, None
+        for i, a in enumerate(fl):
+            for j, b in enumerate(fl):
+                val = sig * (b[k] - a[k]) - abs(b[1 - k] - a[1 - k])
+                if val > best:
+                    best, pair = val, (i, j)
+        if pair is None:
+            return None
+        (xi, yi, wi), (xj, yj, wj) = pts[pair[0]], pts[pair[1]]
+        G = (xj - xi, yj - yi)
+        dw = abs(wj - wi)
+        Vp = V + (sqrt_bounds(G[0] * G[0] + G[1] * G[1])[1] + dw * T) * T * T
+        gamma = 2 * (sig * G[k] - abs(G[1 - k])) - 2 * SQRT2_HI * (dw * T + Vp)
+        if not gamma > 0:
+            return None
+        ni_lo, _ = sqrt_bounds(xi * xi + yi * yi)
+        _, nj_hi = sqrt_bounds(xj * xj + yj * yj)
+        q = sqrt_bounds(xi * xi + yi * yi)[1] + nj_hi + (abs(wi) + abs(wj)) * T
+        beta = max(ni_lo - abs(wi) * T, Fraction(0)) ** 2 - (nj_hi + abs(wj) * T) ** 2
+        H = max(H, (Vp * q - beta) / gamma)
+    return H
+
+
+def lp_cell_lower(pts, lp, sin_hi: Fraction, omc_hi: Fraction, V: float, mc: bool) -> float:
+    """Rigorous float lower bound of an LP cell (module docstring): over every axis whose
+    direction is in the cell, the zone width (MZ) or the largest distance (MC) of the
+    subset.  ``pts``: exact ``(x, y, w)`` of the subset in the cell's frame about the claimed
+    axis point; ``lp`` from :func:`read_lp`; ``sin_hi, omc_hi`` the cell's angle bounds;
+    ``V`` the verifier's target.  ``-inf`` when no bound is established.
+
+    Examples
+    --------
+    Eight points on a unit circle at heights 0 and 1, the cell a single direction:
+
+    >>> pts = [(Fraction(x), Fraction(y), Fraction(z))
+    ...        for z in (0, 1) for x, y in ((1, 0), (0, 1), (-1, 0), (0, -1))]
+    >>> lp = ((Fraction(0), Fraction(0)), Fraction(1, 8), ((tuple([Fraction(1)] * 8), ()),) * 5,
+    ...       None)
+    >>> 0.96 < lp_cell_lower(pts, lp, Fraction(0), Fraction(0), 1.0, True) <= 1.0
+    True
+    """
+    cos_lo = 1 - omc_hi
+    if not cos_lo > 0:
+        return -math.inf
+    try:
+        T = Fraction(float_up(sin_hi / cos_lo))
+        if T > MAX_TILT:
+            return -math.inf
+        (cx, cy), h, duals, tilt = lp
+        P = [(x - cx, y - cy, w) for x, y, w in pts]
+        kappa = 1 - T * T / 2
+        ell, ups, ms, ws = [], [], [], []
+        for x, y, w in P:
+            gx, gy = unit_below(x, y)
+            ell.append((kappa * (gx * x + gy * y),
+                        (-kappa * gx, -kappa * gy, -kappa * w * gx, -kappa * w * gy)))
+            m = Fraction(math.hypot(float(x), float(y)))
+            if not (m > 0 and math.isfinite(m)):
+                ups.append(None)
+                continue
+            ups.append(((x * x + y * y + m * m) / (2 * m),
+                        (-x / m, -y / m, -w * x / m, -w * y / m)))
+            ms.append(m)
+            ws.append(abs(w))
+        bounds = []
+        for (yw, zw), face in zip(duals, (None,) + FACES):
+            a = _affine(ell, yw)
+            if a is None:
+                return -math.inf
+            if not mc:
+                zw = [z if u is not None else 0 for z, u in zip(zw, ups)]
+                b = _affine([u or (0, (0, 0, 0, 0)) for u in ups], zw)
+                if b is None:
+                    return -math.inf
+                a = (a[0] - b[0], [p - q for p, q in zip(a[1], b[1])])
+            bounds.append(_box_min(a, h, T, face))
+        lam, mb = bounds[0], min(bounds[1:])
+        if not mc and not ms:
+            return -math.inf
+        F0 = None  # F(0) <= f(0, t) for every tilt t of the box
+        for t in [(0, 0)] + ([tilt] if tilt and max(map(abs, tilt)) <= T else []):
+            val = max(t0 + ta[2] * t[0] + ta[3] * t[1] for t0, ta in ell)
+            if not mc:
+                val -= min(u[0] + u[1][2] * t[0] + u[1][3] * t[1] for u in ups if u is not None)
+            F0 = val if F0 is None else min(F0, val)
+        if mc:
+            return float_down(min(lam, mb)) if mb >= F0 else -math.inf
+        wmax, mmin = max(ws), min(ms)
+
+        def g(s):
+            E = (SQRT2_HI * s * h + wmax * T) ** 2 / (2 * mmin)
+            return F0 + s * (mb - F0) - E
+
+        Vq = Fraction(max(V, 0.0))
+        H = _far_offset(P, Vq, T)
+        if H is None:
+            return -math.inf
+        smax = max(Fraction(1), H / h)
+        E1 = (SQRT2_HI * h + wmax * T) ** 2 / (2 * mmin)
+        return float_down(min(lam - E1, g(Fraction(1)), g(smax), Vq))
+    except (OverflowError, ZeroDivisionError, ValueError):
+        return -math.inf
