@@ -224,3 +224,19 @@ def test_compensated_least_squares_against_mpmath_and_longdouble(monkeypatch):
             (lambda z: z.direction)
         assert np.abs(np.subtract(axis(g), axis(w))).max() < 1e-13
         assert np.allclose(g.point, w.point, rtol=1e-14, atol=0)
+
+
+def test_hull_of_points_on_the_edges_of_a_square(monkeypatch):
+    # every point on the hull's boundary: the float filter decides none of the edge points,
+    # the exact tests must (and the compiled chain defers to the exact one: collinear turns)
+    from reference.solvers.circle.mic import _convex_hull_exact
+    from reference.verifier.circle_mic import hull_outside
+    t = np.arange(N // 4, dtype=float)
+    L = float(N // 4)
+    v = np.vstack([np.c_[t, 0 * t], np.c_[L + 0 * t, t], np.c_[L - t, L + 0 * t], np.c_[0 * t, L - t]])
+    ps = PointSet(v)
+    hull = _convex_hull_exact(ps, inside=(L / 2, L / 2))
+    assert sorted(tuple(v[i]) for i in hull) == [(0.0, 0.0), (0.0, L), (L, 0.0), (L, L)]
+    assert hull_outside(ps, hull).size == 0
+    w = np.vstack([v, [[L / 3, -2.0**-40]]])
+    assert hull_outside(PointSet(w), hull).tolist() == [len(v)]

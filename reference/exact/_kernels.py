@@ -175,10 +175,14 @@ def _orient(ax, ay, bx, by, px, py, e, u):
 @numba.njit(inline="always", **_FLAGS)
 def _pseudo(dx, dy):
     """A float in ``[0, 4)`` increasing with the direction angle of ``(dx, dy)``."""
-    s = abs(dx) + abs(dy)
-    if not s > 0:
-        return 0.0
-    return 1.0 - dx / s if dy >= 0 else 3.0 + dx / s
+    t = dx / max(abs(dx) + abs(dy), 1e-300)  # (0 at the origin itself: any value will do)
+    return _select(dy >= 0, 1.0 - t, 3.0 + t)
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _select(c, a, b):
+    """``a if c else b`` (a select, not a branch)."""
+    return a * c + b * (1 - c)
 
 
 @numba.njit(inline="always", **_FLAGS)
@@ -187,6 +191,7 @@ def _wedge(ph, tbl, a):
     m = ph.shape[0]
     nb = tbl.shape[0]
     k = tbl[min(max(int(a * (nb / 4.0)), 0), nb - 1)]
+    k += (k + 1 < m) and ph[min(k + 1, m - 1)] <= a  # usually enough (4 slices a vertex)
     while k + 1 < m and ph[k + 1] <= a:
         k += 1
     return k if k >= 0 else m - 1
@@ -203,50 +208,33 @@ def _left(ax, ay, bx, by, px, py, e, u):
 def _in_fan_triangle(hx, hy, k, ox, oy, px, py, e, u):
     """Is ``p`` proved (float filter) strictly inside the triangle ``(o, h_k, h_k+1)``?"""
     m = hx.shape[0]
-    k = k % m
-    k1 = k + 1 if k + 1 < m else 0
+    k1 = k + 1 if k + 1 < m else 0  # (k in [0, m): no integer division)
     return (_left(ox, oy, hx[k], hy[k], px, py, e, u)
             & _left(hx[k], hy[k], hx[k1], hy[k1], px, py, e, u)
             & _left(hx[k1], hy[k1], ox, oy, px, py, e, u))
 
 
 @_jit
-def fan_rest(v, hx, hy, hid, ph, tbl, ox, oy, e, u, box, g):
+def fan_rest(v, hx, hy, hid, ph, tbl, ox, oy, e, u):
     """One pass of :func:`reference.verifier.circle_mic.hull_outside`: the rows NOT proved
-    (float filter) to lie strictly inside a triangle ``(o, h_k, h_k+1)`` of the fan about
-    ``o``, with the wedge ``k`` of their pseudo-angle.  A row that is a vertex itself
-    (index in ``hid``) is in the hull.  ``ph``: pseudo-angles of the vertices about ``o``
-    (non-decreasing); ``tbl``: for each of ``len(tbl)`` equal slices of ``[0, 4)`` the last
-    vertex at or below the slice's start (-1 if none).  Which triangles are tried (the
-    wedge of the row's cell in a ``g x g`` grid over ``box``, its neighbours, then the
-    wedge of the row's own pseudo-angle) is a heuristic; the triangle test is the proof."""
+    (float filter) to lie strictly inside the triangle ``(o, h_k, h_k+1)`` of the fan
+    about ``o`` whose wedge holds their pseudo-angle, with that ``k``; a row that is one
+    of the two vertices (index in ``hid``) is in the hull.  ``ph``: pseudo-angles of the
+    vertices about ``o`` (non-decreasing); ``tbl``: for each of ``len(tbl)`` equal slices
+    of ``[0, 4)`` the last vertex at or below the slice's start (-1 if none).  The wedge
+    is a heuristic; the triangle test is the proof."""
     n = v.shape[0]
     m = hx.shape[0]
-    gx = g / max(box[1] - box[0], 1e-300)
-    gy = g / max(box[3] - box[2], 1e-300)
-    cell = np.empty(g * g, np.intp)
-    for ci in range(g):
-        for cj in range(g):
-            cx = box[0] + (ci + 0.5) / gx
-            cy = box[2] + (cj + 0.5) / gy
-            cell[ci * g + cj] = _wedge(ph, tbl, _pseudo(cx - ox, cy - oy))
     rest = np.empty(n, np.intp)
     wk = np.empty(n, np.intp)
     r = 0
     for i in range(n):
         px = v[i, 0]
         py = v[i, 1]
-        ci = min(max(int((px - box[0]) * gx), 0), g - 1)
-        cj = min(max(int((py - box[2]) * gy), 0), g - 1)
-        k = cell[ci * g + cj]
-        if (_in_fan_triangle(hx, hy, k, ox, oy, px, py, e, u)
-                or _in_fan_triangle(hx, hy, k + m - 1, ox, oy, px, py, e, u)
-                or _in_fan_triangle(hx, hy, k + 1, ox, oy, px, py, e, u)):
-            continue
         k = _wedge(ph, tbl, _pseudo(px - ox, py - oy))
-        if hid[k] == i or hid[(k + 1) % m] == i:
-            continue
         if _in_fan_triangle(hx, hy, k, ox, oy, px, py, e, u):
+            continue
+        if hid[k] == i or hid[k + 1 if k + 1 < m else 0] == i:
             continue
         rest[r] = i
         wk[r] = k

@@ -164,9 +164,9 @@ def fan_candidates(v, ox, oy, nb):
         p = pos[b]
         f = far[p]
         if a >= ang[f]:
-            ia, ib = f, far[(p + 1) % nf]
+            ia, ib = f, far[p + 1 if p + 1 < nf else 0]
         else:
-            ia, ib = far[(p - 1) % nf], f
+            ia, ib = far[p - 1 if p > 0 else nf - 1], f
         ex = v[ib, 0] - v[ia, 0]
         ey = v[ib, 1] - v[ia, 1]
         qx = px - v[ia, 0]

@@ -52,10 +52,10 @@ def hull_outside(ps: PointSet, hull, pts_xy=None):
         p = np.asarray(pts_xy, dtype=np.float64).reshape(-1, 2)
         return np.array([j for j in range(p.shape[0]) if np.any(orient_signs(
             ps, h, np.roll(h, -1), p_xy=np.repeat(p[j:j + 1], m, axis=0)) < 0)], dtype=np.intp)
-    fan = _fan(ps, h)
+    fan = fan_of(ps, h)
     if fan is None:
         return _outside_by_edges(ps, h, np.arange(ps.n))
-    rest, wk = _fan_rest(ps, fan)
+    rest, wk = fan_rest(ps, fan)
     o, rot = fan[0], fan[1]
     fo = (Fraction(o[0]), Fraction(o[1]))
     out = []
@@ -93,7 +93,7 @@ def _pseudo_angle(dx, dy):
     return np.where(dy >= 0, 1.0 - p, 3.0 + p)
 
 
-def _fan(ps: PointSet, h):
+def fan_of(ps: PointSet, h):
     """``(o, rotated vertices, their pseudo-angles, slice table)`` for the fan about a
     float point ``o`` proved (exactly) strictly left of every edge, the vertices winding
     once around it (exactly one edge crosses the horizontal through ``o`` upward); or
@@ -105,9 +105,7 @@ def _fan(ps: PointSet, h):
         o = (float(o[0]), float(o[1]))
         if not np.all(orient_signs(ps, h, np.roll(h, -1), p_xy=np.repeat([o], m, axis=0)) > 0):
             continue
-        fy = Fraction(o[1])
-        ys = [ps.exact(int(i))[1] for i in h]
-        if sum(1 for k in range(m) if ys[k] < fy <= ys[(k + 1) % m]) != 1:
+        if _upward_crossings(ps, h, o[1]) != 1:
             continue
         ph = _pseudo_angle(hv[:, 0] - o[0], hv[:, 1] - o[1])
         start = int(np.argmin(ph))
@@ -119,7 +117,23 @@ def _fan(ps: PointSet, h):
     return None
 
 
-def _fan_rest(ps: PointSet, fan):
+def _upward_crossings(ps: PointSet, h, oy: float) -> int:
+    """How many edges of the polygon ``h`` go from exactly below the float ``oy`` to at or
+    above it (``y_k < oy <= y_k+1``).  The float comparison is exact for float data and
+    for coordinates farther than the representation error from ``oy``; the others are
+    compared as rationals."""
+    y = ps.values[h, 1]
+    e = ps.representation_error()
+    below = y < oy
+    unsure = np.flatnonzero(np.abs(y - oy) <= e) if e > 0 else np.empty(0, np.intp)
+    if unsure.size:
+        fy = Fraction(oy)
+        for j in unsure:
+            below[j] = ps.exact(int(h[j]))[1] < fy
+    return int(np.count_nonzero(below & ~np.roll(below, -1)))
+
+
+def fan_rest(ps: PointSet, fan):
     """The points not proved inside their fan triangle by the float filter, and the wedge
     each was tried in (compiled for large data; the numpy twin decides the same)."""
     o, rot, ph, tbl = fan
@@ -128,9 +142,7 @@ def _fan_rest(ps: PointSet, fan):
     hx, hy = v[rot, 0], v[rot, 1]
     kern = kernels(ps.n)
     if kern is not None:
-        g = int(min(512, max(16, np.sqrt(ps.n) / 2)))
-        return kern.fan_rest(v, hx, hy, rot, ph, tbl, o[0], o[1], e, U,
-                             np.array(ps.bbox(), dtype=np.float64), g)
+        return kern.fan_rest(v, hx, hy, rot, ph, tbl, o[0], o[1], e, U)
     m = len(rot)
     n = ps.n
     a = _pseudo_angle(v[:, 0] - o[0], v[:, 1] - o[1])

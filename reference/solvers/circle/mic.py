@@ -25,7 +25,8 @@ from reference.verifier.circle import slack_of
 from reference.verifier.circle_geometry import (candidate_centres, exact_candidate_centre,
                                                 exact_extremes, mzc_candidate_ids,
                                                 nearest_bounds, orient_signs)
-from reference.verifier.circle_mic import disc_intervals, exact_in_hull, hull_outside
+from reference.verifier.circle_mic import (disc_intervals, exact_in_hull, fan_of, fan_rest,
+                                           hull_outside)
 
 
 # ---------------------------------------------------------------------------------- MIC
@@ -39,16 +40,9 @@ def _convex_hull_exact(ps: PointSet, inside=None) -> list[int]:
     k = _kernels(ps.n)
     cand = None
     if k is not None and inside is not None:
-        cand = k.fan_candidates(ps.values, float(inside[0]), float(inside[1]),
-                                max(64, min(1 << 16, ps.n // 64)))
-        for _ in range(3):
-            hull = _fast_chain(ps, cand, k)
-            if hull is None:
-                break
-            outside = hull_outside(ps, hull)
-            if not outside.size:
-                return hull
-            cand = np.union1d(cand, outside)
+        hull = _hull_from_sample(ps, inside, k)
+        if hull is not None:
+            return hull
     if cand is None:
         from scipy.spatial import ConvexHull
         try:
@@ -62,6 +56,27 @@ def _convex_hull_exact(ps: PointSet, inside=None) -> list[int]:
         if not outside.size:
             return hull
         cand = set(hull) | set(int(i) for i in outside)
+
+
+def _hull_from_sample(ps: PointSet, inside, k):
+    """The hull of every point from the hull ``H_s`` of a strided sample: the points not
+    proved strictly inside ``H_s`` (one compiled pass over the fan of the verifier,
+    :func:`reference.verifier.circle_mic.hull_outside`) contain every vertex of the hull
+    (a point strictly inside ``H_s``, whose vertices are data points, is interior), so the
+    exact chain on them is the hull.  ``None`` when a step could not be decided in floats."""
+    step = max(1, ps.n // 65536)
+    sample = np.arange(0, ps.n, step)
+    vs = np.ascontiguousarray(ps.values[sample])
+    cs = sample[k.fan_candidates(vs, float(inside[0]), float(inside[1]),
+                                 max(64, min(1 << 14, len(sample) // 16)))]
+    hs = _fast_chain(ps, cs, k)
+    if hs is None:
+        return None
+    fan = fan_of(ps, np.asarray(hs, dtype=np.intp))
+    if fan is None:
+        return None
+    rest, _ = fan_rest(ps, fan)
+    return _fast_chain(ps, np.union1d(rest, hs), k)
 
 
 def _fast_chain(ps: PointSet, cand, k):
