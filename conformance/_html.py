@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import html
 import math
+from urllib.parse import quote
 
 from ._performance import PARAMETERS
 
@@ -271,8 +272,8 @@ def render_html(reports, *, suite: str, suite_sha256: str, data_href: str = "") 
             for d in el_docs:
                 g = rep["grades"][d["id"]]
                 run = runs.get(d["id"])
-                link = (f'<a href="{_e(data_href + d["id"])}.csv">{_e(d["id"])}</a>'
-                        if data_href is not None else _e(d["id"]))
+                link = (f'<a href="{_e(quote(data_href + d["id"] + ".csv"))}">'
+                        f'{_e(d["id"])}</a>' if data_href is not None else _e(d["id"]))
                 cells = [f'<tr class="case{"" if g.passed else " failed"}" '
                          f'id="{_e(_anchor(i, d["id"]))}"><td class="id">{link}</td>',
                          f"<td>{_provenance(d)}</td><td>{_verdict(g.passed)}</td>"]

@@ -99,6 +99,9 @@ def test_correct_and_biased_programs(suite, scripts):
         # charged 1e-6 less the printed digits' allowance (repr: none) and the reference's
         assert g.parameters["size"].value == pytest.approx(1e-6, rel=1e-3)
         assert g.message.startswith("fails size")
+    # the correct program printing 6 decimals passes with an MPE of 1e-6
+    argv = ["conformance", "grade", str(suite), "--program", _cmd(scripts["fit"], "0", "6")]
+    assert main(argv + ["--mpe", "1e-6"]) == 0
 
 
 def test_crash_timeout_and_garbage_are_graded_failures(suite, scripts):
