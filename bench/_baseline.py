@@ -10,6 +10,8 @@ noisy shared machine.  Usage::
 
     from _baseline import baseline_seconds
     tb = baseline_seconds(P)            # seconds of one pass, best of 15
+
+``set_clock("cpu")`` times with the process's CPU time instead of the wall clock.
 """
 
 from __future__ import annotations
@@ -36,13 +38,27 @@ def baseline_pass(P, centre=None, normal=None):
     return lambda: x * n0 + y * n1 + z * n2
 
 
+#: the clocks a benchmark may time with: wall time, or the CPU time of the whole process
+#: (every thread, the background hash included), which a machine shared with other
+#: processes disturbs far less than the wall clock (``--clock cpu``)
+CLOCKS = {"wall": time.perf_counter, "cpu": time.process_time}
+_clock = [time.perf_counter]
+
+
+def set_clock(name: str) -> None:
+    """Time every following measurement with the clock ``name`` (``"wall"`` or ``"cpu"``)."""
+    _clock[0] = CLOCKS[name]
+
+
 def best_seconds(fn, repeat):
-    """The minimum wall time of ``repeat`` calls of ``fn`` and its last result."""
+    """The minimum time (of the chosen clock) of ``repeat`` calls of ``fn`` and its last
+    result."""
+    clock = _clock[0]
     best, out = float("inf"), None
     for _ in range(max(1, int(repeat))):
-        t0 = time.perf_counter()
+        t0 = clock()
         out = fn()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, clock() - t0)
     return best, out
 
 

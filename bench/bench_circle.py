@@ -1,6 +1,6 @@
 """Benchmark: reference circles against one numpy pass over the data, in the same run.
 
-Usage: ``python bench/bench_circle.py [--sizes 1e3,1e4,1e5,1e6] [--repeat 5]``
+Usage: ``python bench/bench_circle.py [--sizes 1e3,1e4,1e5,1e6] [--repeat 5] [--clock wall|cpu]``
 
 The baseline is the one every ``bench/`` script shares (``bench/_baseline.py``): one numpy
 pass computing every radius from a fixed centre, ``np.sqrt((x - a)**2 + (y - b)**2)`` on
@@ -15,13 +15,12 @@ Accuracy is tracked beside time: the verdict and, for MZC, the certified gap.
 from __future__ import annotations
 
 import argparse
-import time
 import tracemalloc
 
 import numpy as np
 
 import reference
-from _baseline import baseline_seconds
+from _baseline import baseline_seconds, best_seconds, CLOCKS, set_clock
 
 
 def data(n, arc_deg, seed=0):
@@ -32,13 +31,7 @@ def data(n, arc_deg, seed=0):
 
 
 def best_time(fn, repeat):
-    best = float("inf")
-    out = None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
+    return best_seconds(fn, repeat)
 
 
 def peak_mib(fn):
@@ -55,7 +48,11 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--mic-max", type=float, default=1e5,
                     help="largest n for the MIC (its hull step is O(n log n) in Python)")
+    ap.add_argument("--clock", choices=sorted(CLOCKS), default="wall",
+                    help="wall time, or the process's CPU time (all threads; robust on a "
+                         "shared machine)")
     args = ap.parse_args(argv)
+    set_clock(args.clock)
     sizes = [int(float(s)) for s in args.sizes.split(",")]
     methods = [("LSC", reference.least_squares_circle),
                ("MZC", reference.minimum_zone_circle),

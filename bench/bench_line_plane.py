@@ -19,26 +19,21 @@ and flatness MZ <= 5x (docs/lines_planes.md, "Tests and benchmark", had 10x / 20
 older ``(pts - p0) @ normal`` pass, about 5x slower than this one).
 
 Run:  python bench/bench_line_plane.py [--sizes 1000 10000 100000 1000000] [--repeat 3]
+      [--clock wall|cpu]   (cpu: the process's CPU time, robust on a shared machine)
 """
 
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
 
 import reference
-from _baseline import baseline_seconds
+from _baseline import baseline_seconds, best_seconds, CLOCKS, set_clock
 
 
 def _best(f, repeat):
-    best, out = np.inf, None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = f()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
+    return best_seconds(f, repeat)
 
 
 def line_data(n, rng):
@@ -92,7 +87,11 @@ def main(argv=None):
     ap.add_argument("--sizes", type=int, nargs="+", default=[1000, 10000, 100000, 1000000])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--clock", choices=sorted(CLOCKS), default="wall",
+                    help="wall time, or the process's CPU time (all threads; robust on a "
+                         "shared machine)")
     a = ap.parse_args(argv)
+    set_clock(a.clock)
     run(a.sizes, a.repeat, a.seed)
 
 
