@@ -300,17 +300,28 @@ def _coords(v, i, d, m0, V, ns):
     return z0, z1, _dot_dd(h0, l0, h1, l1, h2, l2, V[0, 2], V[1, 2], V[2, 2])
 
 
+_ZERO9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
 @numba.njit(**_INLINE)
-def _add_sums(s1, s2, a0, a1, a2, q00, q01, q02, q11, q12, q22):
-    s1[0] += a0
-    s1[1] += a1
-    s1[2] += a2
-    s2[0, 0] += q00
-    s2[0, 1] += q01
-    s2[0, 2] += q02
-    s2[1, 1] += q11
-    s2[1, 2] += q12
-    s2[2, 2] += q22
+def _moments_add(m, p, q, r):
+    """The 9 running sums ``(p, q, r, pp, pq, pr, qq, qr, rr)`` with one more row."""
+    return (m[0] + p, m[1] + q, m[2] + r, m[3] + p * p, m[4] + p * q, m[5] + p * r,
+            m[6] + q * q, m[7] + q * r, m[8] + r * r)
+
+
+@numba.njit(**_INLINE)
+def _add_sums(s1, s2, m):
+    """Add a block's 9 sums of :func:`_moments_add` to the totals (upper triangle)."""
+    s1[0] += m[0]
+    s1[1] += m[1]
+    s1[2] += m[2]
+    s2[0, 0] += m[3]
+    s2[0, 1] += m[4]
+    s2[0, 2] += m[5]
+    s2[1, 1] += m[6]
+    s2[1, 2] += m[7]
+    s2[2, 2] += m[8]
 
 
 @_strict
@@ -329,18 +340,10 @@ def frame_pass(v, m0, V, ns, tau):
     hi, lo = -np.inf, np.inf
     big = 0.0
     for a in range(0, n, 512):
-        a0 = a1 = a2 = q00 = q01 = q02 = q11 = q12 = q22 = 0.0
+        acc = _ZERO9
         for i in range(a, min(n, a + 512)):
             z0, z1, z2 = _coords(v, i, d, m0, V, ns)
-            a0 += z0
-            a1 += z1
-            a2 += z2
-            q00 += z0 * z0
-            q01 += z0 * z1
-            q02 += z0 * z2
-            q11 += z1 * z1
-            q12 += z1 * z2
-            q22 += z2 * z2
+            acc = _moments_add(acc, z0, z1, z2)
             big = max(big, abs(z0), abs(z1) if (d == 3 and ns == 1) else 0.0)
             if ns == 2:
                 w = np.sqrt(z1 * z1 + z2 * z2)
@@ -357,7 +360,7 @@ def frame_pass(v, m0, V, ns, tau):
             if keep:
                 cand[k] = i
                 k += 1
-        _add_sums(s1, s2, a0, a1, a2, q00, q01, q02, q11, q12, q22)
+        _add_sums(s1, s2, acc)
     s2[1, 0] = s2[0, 1]
     s2[2, 0] = s2[0, 2]
     s2[2, 1] = s2[1, 2]
@@ -391,21 +394,11 @@ def shifted_moments(v):
     x0, y0 = v[0, 0], v[0, 1]
     w0 = v[0, 2] if d == 3 else 0.0
     for a in range(0, n, 512):
-        a0 = a1 = a2 = q00 = q01 = q02 = q11 = q12 = q22 = 0.0
+        acc = _ZERO9
         for i in range(a, min(n, a + 512)):
-            p = v[i, 0] - x0
-            q = v[i, 1] - y0
             r = (v[i, 2] - w0) if d == 3 else 0.0
-            a0 += p
-            a1 += q
-            a2 += r
-            q00 += p * p
-            q01 += p * q
-            q02 += p * r
-            q11 += q * q
-            q12 += q * r
-            q22 += r * r
-        _add_sums(s1, s2, a0, a1, a2, q00, q01, q02, q11, q12, q22)
+            acc = _moments_add(acc, v[i, 0] - x0, v[i, 1] - y0, r)
+        _add_sums(s1, s2, acc)
     s2[1, 0] = s2[0, 1]
     s2[2, 0] = s2[0, 2]
     s2[2, 1] = s2[1, 2]
