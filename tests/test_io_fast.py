@@ -164,9 +164,15 @@ def test_rows_are_recovered_from_the_file_and_guarded(tmp_path, fast):
     p.write_bytes(bytes(data))
     with pytest.raises(InvalidInputError, match="changed after it was read"):
         ps.text[20_000]
+    # removed after its first read: the open file still holds the bytes that were read
     p.unlink()
+    assert ps.text[25_000] == rows[25_000] and ps.text[29_990] == rows[29_990]
+    q = tmp_path / "gone.csv"  # removed before any row was asked for
+    q.write_text("x,y\n1.5,2\n-3,0.25\n")
+    qs = read_points(q)
+    q.unlink()
     with pytest.raises(InvalidInputError, match="cannot be read again"):
-        ps.text[25_000]
+        qs.text[1]
 
 
 def test_rows_pickle(tmp_path, fast):

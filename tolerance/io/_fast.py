@@ -123,6 +123,7 @@ class DecimalRows(Sequence):
         self._data = data
         self._path = path  # as given, for messages
         self._open = os.path.abspath(path) if path is not None else None  # a chdir is harmless
+        self._fd = None
         self._digests = digests
         self._size = len(data) if data is not None else size
         self._cols = tuple(cols) if cols is not None else None
@@ -135,11 +136,19 @@ class DecimalRows(Sequence):
 
     def __getstate__(self):  # picklable (a process pool, dask): without the lock and cache
         state = dict(self.__dict__)
-        del state["_lock"], state["_blocks"]
+        del state["_lock"], state["_blocks"], state["_fd"]
         return state
 
     def __setstate__(self, state):
-        self.__dict__.update(state, _blocks=OrderedDict(), _lock=threading.Lock())
+        self.__dict__.update(state, _blocks=OrderedDict(), _lock=threading.Lock(), _fd=None)
+
+    def __del__(self):
+        fd = getattr(self, "_fd", None)
+        if fd is not None:
+            try:
+                os.close(fd)
+            except OSError:  # pragma: no cover
+                pass
 
     def __len__(self) -> int:
         return int(self._starts.shape[0])
@@ -303,9 +312,16 @@ class DecimalRows(Sequence):
                 self._blocks.move_to_end(k)
                 return got
         try:
-            with open(self._open, "rb") as fh:
-                fh.seek(k * BLOCK)
-                got = fh.read(BLOCK)
+            with self._lock:  # one descriptor, opened on first use: a row is one pread
+                if self._fd is None:
+                    self._fd = os.open(self._open, os.O_RDONLY | getattr(os, "O_BINARY", 0))
+                fd = self._fd
+            if hasattr(os, "pread"):
+                got = os.pread(fd, BLOCK, k * BLOCK)
+            else:  # pragma: no cover - Windows
+                with open(self._open, "rb") as fh:
+                    fh.seek(k * BLOCK)
+                    got = fh.read(BLOCK)
         except OSError as exc:
             raise InvalidInputError(
                 f"{self._path}: cannot be read again to recover the decimal text of row {i} "
