@@ -10,7 +10,10 @@ start-up, reading, the four certified circles, appending and fsyncing each line)
 Checks (printed, and the script exits 1 when one fails):
 
 * ``--jobs 2`` at >= 1.7x the throughput of ``--jobs 1`` (on a shared machine the ratio is
-  noisy: the load average before and after each run is printed with it);
+  noisy: the load average before and after each run is printed with it, and the CPU time
+  each run obtained, so that a ratio limited by the machine's other load, CPU/wall well
+  below the number of jobs, can be told from one limited by the code, CPU per file
+  growing with the jobs);
 * a ``--jobs 2`` run killed with SIGKILL (the command and its workers) once half the lines
   are written, then ``--resume``d: every file exactly once, the lines written before the
   kill kept byte for byte, every line equal to the ``--jobs 1`` run's line of that file;
@@ -63,18 +66,41 @@ def _env():
 
 
 def timed(cmd):
-    """``(wall seconds, CPU seconds of the command and the children it waited for (not
-    the workers of its forkserver), 1-minute load averages before/after)``."""
+    """``(wall seconds, CPU seconds of the command and every process below it, 1-minute
+    load averages before/after)``.
+
+    The CPU time of the worker processes (children of a forkserver or of dask nannies,
+    which the command does not wait for) is sampled every 0.2 s with psutil: a process's
+    last 0.2 s before it exits may be missed.  Without psutil only the command's own and
+    its waited-for children's time is counted.
+    """
+    try:
+        import psutil
+    except ImportError:
+        psutil = None
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     load0 = os.getloadavg()[0]
     t0 = time.perf_counter()
-    res = subprocess.run(cmd, env=_env(), capture_output=True, text=True)
+    proc = subprocess.Popen(cmd, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    seen = {}
+    if psutil is not None:
+        root = psutil.Process(proc.pid)
+        while proc.poll() is None:
+            try:
+                for p in [root, *root.children(recursive=True)]:
+                    t = p.cpu_times()
+                    seen[p.pid] = t.user + t.system
+            except psutil.Error:
+                pass
+            time.sleep(0.2)
+    _, err = proc.communicate()
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if res.returncode != 0:
-        sys.exit(f"{' '.join(cmd)}: exit {res.returncode}\n{res.stderr}")
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return wall, cpu, (load0, os.getloadavg()[0])
+    if proc.returncode != 0:
+        sys.exit(f"{' '.join(cmd)}: exit {proc.returncode}\n{err}")
+    waited = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, max(waited, sum(seen.values())), (load0, os.getloadavg()[0])
 
 
 def lines_by_path(path):
@@ -125,7 +151,7 @@ def main():
         print(f"{a.files} files of {a.points} points in {folder} "
               f"({time.perf_counter() - t0:.1f} s to write); {os.cpu_count()} cores")
         print(f"{'run':<34} {'wall s':>8} {'files/s':>8} {'ratio':>6} {'CPU s':>8} "
-              f"{'load before/after':>18}")
+              f"{'CPU/wall':>8} {'load before/after':>18}")
         runs = {}
         for name, extra in (("--jobs 1", ("--jobs", "1")), ("--jobs 2", ("--jobs", "2"))):
             out = os.path.join(work, f"jobs{extra[1]}.jsonl")
@@ -135,7 +161,7 @@ def main():
         base = a.files / runs["--jobs 1"][1]
         for name, (out, wall, cpu, load) in runs.items():
             print(f"{name:<34} {wall:8.1f} {a.files / wall:8.2f} {a.files / wall / base:6.2f} "
-                  f"{cpu:8.1f} {load[0]:8.2f}/{load[1]:<8.2f}")
+                  f"{cpu:8.1f} {cpu / wall:8.2f} {load[0]:8.2f}/{load[1]:<8.2f}")
         ratio = runs["--jobs 1"][1] / runs["--jobs 2"][1]
         ref = lines_by_path(runs["--jobs 1"][0])
         if ratio < 1.7:
@@ -157,7 +183,7 @@ def main():
         once = sorted(got) == sorted(ref) and all(len(v) == 1 for v in got.values())
         same = once and all(got[p] == ref[p] for p in ref)
         print(f"{'SIGKILL at half, then --resume':<34} {wall:8.1f} "
-              f"{(a.files - n_done) / wall:8.2f} {'':>6} {cpu:8.1f} "
+              f"{(a.files - n_done) / wall:8.2f} {'':>6} {cpu:8.1f} {cpu / wall:8.2f} "
               f"{load[0]:8.2f}/{load[1]:<8.2f}")
         print(f"  killed after {n_done} complete lines (+{torn} bytes of a torn "
               f"line); after --resume: {len(got)} paths, every file exactly once: {once}; "
@@ -174,11 +200,15 @@ def main():
             identical = lines_by_path(out) == ref
             print(f"{'--scheduler local --jobs 2 (dask)':<34} {wall:8.1f} "
                   f"{a.files / wall:8.2f} {a.files / wall / base:6.2f} {cpu:8.1f} "
-                  f"{load[0]:8.2f}/{load[1]:<8.2f}")
+                  f"{cpu / wall:8.2f} {load[0]:8.2f}/{load[1]:<8.2f}")
             print(f"  every line byte-identical to --jobs 1: {identical}")
             if not identical:
                 failures.append("dask lines differ from --jobs 1")
-        print(f"--jobs 2 / --jobs 1 throughput: {ratio:.2f}x (target >= 1.7x)")
+        (_, w1, c1, _), (_, w2, c2, _) = runs["--jobs 1"], runs["--jobs 2"]
+        print(f"--jobs 2 / --jobs 1 throughput: {ratio:.2f}x (target >= 1.7x); CPU per "
+              f"file {c1 / a.files * 1e3:.0f} / {c2 / a.files * 1e3:.0f} ms; CPU obtained "
+              f"(CPU/wall) {c1 / w1:.2f} / {c2 / w2:.2f} cores: throughput per CPU-second "
+              f"obtained, --jobs 2 over --jobs 1: {(a.files / c2) / (a.files / c1):.2f}")
     finally:
         if not a.keep:
             shutil.rmtree(work, ignore_errors=True)
