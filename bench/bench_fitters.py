@@ -98,9 +98,10 @@ def conics(sizes):
                 # batch forms (one mean step per epoch); the published per-sample forms
                 # are compared with them in bench/bench_fitters_online.py
                 ("plain BP 0.001 start (batch)", bp_ellipse, dict(mode="batch")),
-                ("Sanger, published eps (batch)", sanger_ellipse, dict(mode="batch")),
+                ("Sanger, published eps (batch)", sanger_ellipse,
+                 dict(mode="batch", variant="published")),
                 ("Sanger, eps 1e-9/1e-12 (batch)", sanger_ellipse,
-                 dict(eps1=1e-9, eps2=1e-12, mode="batch")),
+                 dict(eps1=1e-9, eps2=1e-12, mode="batch", variant="published")),
                 ("Hopfield (penalty energy)", hopfield_ellipse, {}),
             )
             for name, fit, kw in runs:
@@ -149,7 +150,8 @@ def ga_study():
               f"{np.median(rel):.2e}   max {rel.max():.2e}")
     print("\n== Sanger/APEX (batch) with the published thresholds, the same 20 data sets ==")
     for label, mk in cases:
-        res = [sanger_ellipse(mk(np.random.default_rng(100 + s)), seed=s, mode="batch")
+        res = [sanger_ellipse(mk(np.random.default_rng(100 + s)), seed=s, mode="batch",
+                                  variant="published")
                for s in range(20)]
         ang = np.array([r.angle for r in res])
         print(f"  {label:<30} converged {sum(r.converged for r in res):>2}/20   angle < 1e-3: "

@@ -45,13 +45,13 @@ def runs(quick):
     out = [
         ("BP, 20000 epochs", bp_ellipse, dict(mode="batch"), (0,)),
         ("BP, 20000 epochs", bp_ellipse, dict(mode="online"), (0, 1, 2)),
-        ("Sanger, published eps", sanger_ellipse, dict(mode="batch"), (0,)),
-        ("Sanger, published eps", sanger_ellipse, dict(mode="online"), (0, 1, 2)),
-        ("Sanger, eps 1e-9/1e-12", sanger_ellipse, dict(mode="batch", **TIGHT), (0,)),
+        ("Sanger, published eps", sanger_ellipse, dict(mode="batch", variant="published"), (0,)),
+        ("Sanger, published eps", sanger_ellipse, dict(mode="online", variant="published"), (0, 1, 2)),
+        ("Sanger, eps 1e-9/1e-12", sanger_ellipse, dict(mode="batch", variant="published", **TIGHT), (0,)),
         ("Sanger, tight, 300 ep.", sanger_ellipse,
-         dict(mode="online", max_epochs=300, **TIGHT), (0, 1, 2)),
+         dict(mode="online", variant="published", max_epochs=300, **TIGHT), (0, 1, 2)),
         ("Sanger, tight, 3000 ep.", sanger_ellipse,
-         dict(mode="online", max_epochs=3000, **TIGHT), (0, 1, 2)),
+         dict(mode="online", variant="published", max_epochs=3000, **TIGHT), (0, 1, 2)),
     ]
     if quick:
         out = [(a, f, kw, s[:1]) for a, f, kw, s in out if "3000" not in a]

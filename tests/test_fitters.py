@@ -210,7 +210,7 @@ SANGER_CASES = [
 def test_sanger_converges_to_the_minor_eigenvector(case):
     rng = np.random.default_rng(7)
     pts = noisy_ellipse(200, rng, center=(1e3, -2e3), arc=case["arc"], noise=case["noise"])
-    res = sanger_ellipse(pts, seed=2, eps1=1e-9, eps2=1e-12, mode="batch")
+    res = sanger_ellipse(pts, variant="published", seed=2, eps1=1e-9, eps2=1e-12, mode="batch")
     assert res.converged, res.message
     assert res.angle < 1e-6
     assert res.relative_gap < 1e-9
@@ -225,22 +225,22 @@ def test_sanger_with_the_published_thresholds_is_reported_honestly():
     rng = np.random.default_rng(0)
     t = rng.uniform(0, 2 * np.pi, 100)
     pts = np.c_[2 * np.cos(t), np.sin(t)] + 0.01 * rng.standard_normal((100, 2))
-    res = sanger_ellipse(pts, seed=0, mode="batch")
+    res = sanger_ellipse(pts, variant="published", seed=0, mode="batch")
     assert res.options_dict["eps1"] == 0.002 and res.options_dict["eps2"] == 0.0001
     # loose thresholds leave the principal neurons ~1e-4 off; the answer is then that far
     assert res.angle > 1e-7
     # on the drill-like data the sixth neuron does not settle: the result must say so
     drill = drill_points(200, np.random.default_rng(0))
-    bad = sanger_ellipse(drill, seed=0, mode="batch")
+    bad = sanger_ellipse(drill, variant="published", seed=0, mode="batch")
     assert not bad.converged and "neuron(s) 6" in bad.message
     assert bad.angle > 1e-3
 
 
 def test_sanger_on_raw_pixel_coordinates_does_not_find_the_minor_component():
     drill = drill_points(200, np.random.default_rng(0))
-    good = sanger_ellipse(drill, seed=0, eps1=1e-9, eps2=1e-12, mode="batch")
+    good = sanger_ellipse(drill, variant="published", seed=0, eps1=1e-9, eps2=1e-12, mode="batch")
     assert good.converged and good.angle < 1e-6
-    raw = sanger_ellipse(drill, seed=0, coordinates="raw", eps1=1e-9, eps2=1e-12,
+    raw = sanger_ellipse(drill, variant="published", seed=0, coordinates="raw", eps1=1e-9, eps2=1e-12,
                          max_epochs=3000, mode="batch")
     assert not raw.converged
     # judged against the normalised-coordinate optimum mapped to pixels
@@ -406,7 +406,8 @@ def test_heuristic_zones_against_the_certified_lower_bound_at_n_500(arc):
 def test_conic_fitters_are_reproducible_and_translation_invariant(fit):
     rng = np.random.default_rng(33)
     pts = noisy_ellipse(80, rng, noise=1e-2)
-    kw = dict(eps1=1e-9, eps2=1e-12, mode="batch") if fit is sanger_ellipse else {}
+    kw = dict(eps1=1e-9, eps2=1e-12, mode="batch", variant="published") \
+        if fit is sanger_ellipse else {}
     a = fit(pts, seed=8, **kw)
     assert fit(pts, seed=8, **kw) == a
     for off in (1e3, 1e6):

@@ -55,7 +55,7 @@ def test_online_is_the_default_and_batch_stays_available():
     # evaluations: one per sample update (online), one per epoch (batch), + the start
     assert on.evaluations == 1 + 5 * 40 and ba.evaluations == 1 + 5
     assert len(on.history) == len(ba.history) == 6
-    s = sanger_ellipse(pts, seed=0, max_epochs=4, **TIGHT)
+    s = sanger_ellipse(pts, variant="published", seed=0, max_epochs=4, **TIGHT)
     assert s.options_dict["mode"] == "online"
     assert s.evaluations == 6 * 4 * 40 and len(s.history) == 6 * 4
     assert dict(s.extra)["epochs"] == (4,) * 6
@@ -68,11 +68,11 @@ def test_online_is_the_default_and_batch_stays_available():
 
 def test_online_runs_reproduce_from_their_seed():
     pts = _full_ellipse()
-    a = sanger_ellipse(pts, seed=4, max_epochs=20, **TIGHT)
-    assert sanger_ellipse(pts, seed=4, max_epochs=20, **TIGHT) == a
-    assert sanger_ellipse(pts, rng=np.random.default_rng(4), max_epochs=20,
+    a = sanger_ellipse(pts, variant="published", seed=4, max_epochs=20, **TIGHT)
+    assert sanger_ellipse(pts, variant="published", seed=4, max_epochs=20, **TIGHT) == a
+    assert sanger_ellipse(pts, variant="published", rng=np.random.default_rng(4), max_epochs=20,
                           **TIGHT).coefficients_fit == a.coefficients_fit
-    b = sanger_ellipse(pts, seed=5, max_epochs=20, **TIGHT)
+    b = sanger_ellipse(pts, variant="published", seed=5, max_epochs=20, **TIGHT)
     assert b.coefficients_fit != a.coefficients_fit
     c = bp_ellipse(pts, seed=4, epochs=30)
     assert bp_ellipse(pts, seed=4, epochs=30) == c
@@ -91,7 +91,7 @@ def test_online_sanger_converges_to_the_minor_eigenvector_on_a_full_ellipse(seed
     # Asserted with a margin of ~4x: angle < 1e-4, relative gap < 5e-4, eigenvalues 1e-3.
     pts = _full_ellipse()
     lam, u_min, _ = _exact(pts)
-    res = sanger_ellipse(pts, seed=seed, max_epochs=300, **TIGHT)
+    res = sanger_ellipse(pts, variant="published", seed=seed, max_epochs=300, **TIGHT)
     assert _angle(res.coefficients_fit, u_min) == pytest.approx(res.angle, rel=1e-6,
                                                                 abs=1e-12)
     assert res.angle < 1e-4
@@ -110,8 +110,8 @@ def test_online_sanger_converges_to_the_minor_eigenvector_on_a_full_ellipse(seed
 def test_online_sanger_improves_with_the_epoch_budget():
     # 1/t rates: measured seed 0, 300 -> 1000 epochs a neuron: angle 9.1e-6 -> 4.3e-6
     pts = _full_ellipse()
-    short = sanger_ellipse(pts, seed=0, max_epochs=300, **TIGHT)
-    long = sanger_ellipse(pts, seed=0, max_epochs=1000, **TIGHT)
+    short = sanger_ellipse(pts, variant="published", seed=0, max_epochs=300, **TIGHT)
+    long = sanger_ellipse(pts, variant="published", seed=0, max_epochs=1000, **TIGHT)
     assert long.angle < 0.75 * short.angle
     assert long.relative_gap < short.relative_gap
 
@@ -121,7 +121,7 @@ def test_online_sanger_with_the_published_thresholds_is_reported_honestly():
     # 575, 664, 176, 36, 19 epochs with errors ~2e-3; the sixth never settles and ends
     # 1.47 rad from the minor eigenvector (a hyperbola).  The result must say so.
     pts = _full_ellipse()
-    res = sanger_ellipse(pts, seed=0, max_epochs=1000)
+    res = sanger_ellipse(pts, variant="published", seed=0, max_epochs=1000)
     assert (res.options_dict["eps1"], res.options_dict["eps2"]) == (0.002, 0.0001)
     epochs = dict(res.extra)["epochs"]
     assert all(e < 1000 for e in epochs[:5]) and epochs[5] == 1000

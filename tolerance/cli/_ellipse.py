@@ -48,6 +48,10 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=seed_int, default=0,
                    help="seed of the stochastic (seed-network) methods, 0 to 2**64 - 1 "
                         "(default 0)")
+    p.add_argument("--sanger-variant", choices=("inverse", "published"), default="inverse",
+                   help="the sanger method's network: 'inverse' (default: the minor "
+                        "component as the principal one of C = R^-1, docs/sanger.md) or "
+                        "'published' (six neurons on w, kept for the record)")
     p.add_argument("--json", action="store_true",
                    help="print the report as JSON (schema tolerance.ellipse/1)")
     p.set_defaults(func=_run, _parser=p)
@@ -56,8 +60,8 @@ def register(subparsers) -> None:
 def _methods(text: str, parser) -> list[str]:
     from ..ellipse import ellipse_methods
     known = ellipse_methods()
-    if text.strip() == "all":
-        return list(known)
+    if text.strip() == "all":   # sanger-published: through --sanger-variant only
+        return [m for m in known if m != "sanger-published"]
     names = [t.strip() for t in text.split(",") if t.strip()]
     if not names:
         parser.error("--method: give at least one method name")
@@ -75,14 +79,18 @@ def _f(x):
     return x if math.isfinite(x) else None
 
 
-def ellipse_report(points, methods, *, seed: int = 0) -> dict:
-    """The ``tolerance.ellipse/1`` document: one entry per method (or its error)."""
+def ellipse_report(points, methods, *, seed: int = 0, sanger_variant: str = "inverse") -> dict:
+    """The ``tolerance.ellipse/1`` document: one entry per method (or its error).
+
+    ``sanger_variant="published"`` fits the ``sanger`` entry with the network as published
+    (registry method ``sanger-published``); the entry keeps the name ``sanger``."""
     from ..ellipse import EllipseFitError, fit_ellipse
     fits = {}
     n = None
     for name in methods:
+        reg = "sanger-published" if name == "sanger" and sanger_variant == "published" else name
         try:
-            r = fit_ellipse(points, name, rng=np.random.default_rng(seed))
+            r = fit_ellipse(points, reg, rng=np.random.default_rng(seed))
         except EllipseFitError as exc:
             fits[name] = {"error": str(exc)}
             continue
@@ -121,7 +129,7 @@ def _run(args) -> int:
     methods = _methods(args.method, args._parser)
     pts = read_points(args.file, dim=2)
     try:
-        rep = ellipse_report(pts, methods, seed=args.seed)
+        rep = ellipse_report(pts, methods, seed=args.seed, sanger_variant=args.sanger_variant)
     except InvalidInputError as exc:  # the points themselves: name the file
         msg = str(exc).removeprefix("points: ")
         raise InvalidInputError(msg if msg.startswith(pts.source) else f"{pts.source}: {msg}",

@@ -1,8 +1,10 @@
 """Plug the seed fitters (:mod:`tolerance.fitters`, docs/fitters.md) into the ellipse registry.
 
 Registered as ``bp`` (linear BP network, seed 000 ref. [14-15]), ``bp-pso`` (BP + adaptive
-PSO, seed 000), ``sanger`` (Sanger network with lateral connections / APEX, seed 001) and
-``hopfield`` (seed 000 ref. [13]).  Each receives the points already centred and scaled by
+PSO, seed 000), ``sanger`` (Sanger network with lateral connections / APEX, seed 001, on the
+inputs ``C w``, docs/sanger.md), ``sanger-published`` (the same network as published, kept
+for the record; ``tolerance ellipse --sanger-variant published``) and ``hopfield`` (seed 000
+ref. [13]).  Each receives the points already centred and scaled by
 :func:`tolerance.ellipse.fit_ellipse` and works on them as given (``coordinates="raw"``),
 with the published defaults and the ``rng`` passed to ``fit_ellipse``.  While
 :mod:`tolerance.fitters` is absent the names stay unknown (an ``InvalidInputError`` lists
@@ -25,17 +27,22 @@ SEED_METHODS = {
     "bp-pso": ("bp_pso", "unit-norm algebraic residuals by BP + adaptive PSO (seed 000 "
                          "eqs. 2-16)"),
     "sanger": ("sanger", "unit-norm algebraic residuals: minor component by a Sanger/APEX "
-                         "network with lateral connections (seed 001 eqs. 6-11)"),
+                         "network with lateral connections (seed 001 eqs. 6-11) on the "
+                         "inputs C w, C = R^-1 (docs/sanger.md)"),
+    "sanger-published": ("sanger", "unit-norm algebraic residuals: the Sanger/APEX network "
+                                   "as published, six neurons on w, the sixth the minor "
+                                   "component (kept for the record; docs/sanger.md)"),
     "hopfield": ("hopfield", "unit-norm algebraic residuals by a Hopfield network (seed 000 "
                              "ref. 13)"),
 }
 
 
 #: the plain BP and Sanger networks learn per sample by default (the published form); the
-#: registry keeps their batch form (one mean step per epoch): per-sample learning on
+#: registry keeps their batch form (keyed by registry name) (one mean step per epoch): per-sample learning on
 #: thousands of edge points would take minutes at the published epoch budgets
 #: (docs/fitters.md, "Online and batch learning")
-FITTER_OPTIONS = {"bp": {"mode": "batch"}, "sanger": {"mode": "batch"}}
+FITTER_OPTIONS = {"bp": {"mode": "batch"}, "sanger": {"mode": "batch"},
+                  "sanger-published": {"mode": "batch", "variant": "published"}}
 
 
 def _adapter(fitter, **options):
@@ -61,5 +68,5 @@ def register_seed_methods() -> None:
     table = getattr(fitters, "CONIC_FITTERS", {})
     for name, (key, criterion) in SEED_METHODS.items():
         if key in table:
-            register_ellipse_method(name, _adapter(table[key], **FITTER_OPTIONS.get(key, {})),
+            register_ellipse_method(name, _adapter(table[key], **FITTER_OPTIONS.get(name, {})),
                                     criterion=criterion, replace=True)
