@@ -173,7 +173,12 @@ def _run(args) -> int:
             failed = 0
             try:
                 for _, path, code, line in lines:
-                    results.append(line)
+                    try:
+                        results.append(line)
+                    except OSError as exc:  # a full disk: not a lost worker
+                        raise InvalidInputError(
+                            f"--out {args.out}: cannot be written: {exc.strerror or exc}; "
+                            f"the {len(codes)} lines before are kept") from None
                     codes[path] = code
                     failed += code != EXIT_OK
                     bar.update(1)
@@ -192,6 +197,7 @@ def _run(args) -> int:
                     f"{len(paths)} files are in {args.out}: continue with --resume") from None
             finally:
                 bar.close()
+                lines.close()  # stops the local workers (dask: the client below)
     outputs.put("--summary", summary_csv(read_results(args.out)))
     outputs.commit()
     counts = {}
