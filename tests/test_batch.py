@@ -252,6 +252,30 @@ def test_resume_repairs_a_torn_line_and_skips_what_is_done(tmp_path, capsys):
                                                        f"{file_sha256(paths[0])},41,")
 
 
+def test_lost_worker_keeps_the_lines_written(tmp_path, capsys, monkeypatch):
+    from concurrent.futures.process import BrokenProcessPool
+
+    import tolerance.batch._run as batch_run
+    paths = _files(tmp_path, 3)
+    real = batch_run.iter_lines
+
+    def dies_after_one(todo, *args, **kwargs):
+        for i, item in enumerate(real(todo, *args, **kwargs)):
+            if i == 1:
+                raise BrokenProcessPool("a child process terminated abruptly")
+            yield item
+
+    monkeypatch.setattr(batch_run, "iter_lines", dies_after_one)
+    out = tmp_path / "r.jsonl"
+    code, _, err = run(capsys, "batch", *paths, "--feature", "circle", "--out", str(out))
+    assert code == 3 and "a worker was lost (BrokenProcessPool" in err
+    assert "1 of 3 files are in" in err and len(read_results(out)) == 1
+    monkeypatch.setattr(batch_run, "iter_lines", real)
+    code, stdout, _ = run(capsys, "batch", *paths, "--feature", "circle", "--out", str(out),
+                          "--resume")
+    assert code == 0 and "3 files (2 evaluated, 1 already" in stdout
+
+
 def test_sigkill_halfway_then_resume_every_file_exactly_once(tmp_path):
     paths = _files(tmp_path, 60, n=30, seed=3)
     out = tmp_path / "r.jsonl"
