@@ -292,7 +292,7 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
     pool = _pool(v, o, a)
     star = _chart(np.asarray(a, float))
     glob = sorted(set(int(i) for i in glob))
-    k_sub = 2
+    k_sub = 4
     t0 = time.monotonic()
     of = np.array([float(x) for x in C])
 
@@ -307,8 +307,16 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
         X, Y, u, sin_d = _cell_geometry(f, k, i, j, star)
         if not math.isfinite(sin_d):
             return -math.inf, [f, k, i, j, X, Y, list(glob)]
-        sub = _cell_subset(v, pool, glob, u, method, k_sub)
-        lb, cell = _estimate(v, sub, u, of, sin_d, method), [f, k, i, j, X, Y, sub]
+        # a small subset first (the verifier's cost grows as its size^4), the full one if
+        # the small one does not reach the target
+        lb, cell = -math.inf, None
+        for sub in (_cell_subset(v, pool, [], u, method, 3),
+                    _cell_subset(v, pool, glob, u, method, k_sub)):
+            est = _estimate(v, sub, u, of, sin_d, method)
+            if cell is None or est > lb:
+                lb, cell = est, [f, k, i, j, X, Y, sub]
+            if lb >= target:
+                return lb, cell
         if lb < target and sin_d < LP_MAX_SIN:
             got = propose(ps, [f, k, i, j, X, Y, lp_sub], C, method, target, slack, hb)
             if got is not None and got[0] > lb:
