@@ -240,3 +240,16 @@ def test_hull_of_points_on_the_edges_of_a_square(monkeypatch):
     assert hull_outside(ps, hull).size == 0
     w = np.vstack([v, [[L / 3, -2.0**-40]]])
     assert hull_outside(PointSet(w), hull).tolist() == [len(v)]
+
+
+def test_large_decimal_mic_with_repeated_rows():
+    # repeated CSV rows are exact duplicates: the compiled hull path keeps one of each
+    import reference
+    v = np.round(_ring(N, 9), 4)
+    v[N // 2:N // 2 + 50] = v[:50]
+    text = tuple((f"{a:.4f}", f"{b:.4f}") for a, b in v)
+    ps = validate_points(text, dim=2)
+    res = reference.maximum_inscribed_circle(ps)
+    assert res.certified, res.verification.reason
+    want = reference.maximum_inscribed_circle(v[np.unique(v, axis=0, return_index=True)[1]])
+    assert res.radius == pytest.approx(want.radius, rel=1e-12)

@@ -88,9 +88,12 @@ def _fast_chain(ps: PointSet, cand, k):
     v = v[order]
     keep = np.ones(len(v), dtype=bool)
     keep[1:] = np.any(v[1:] != v[:-1], axis=1)
-    if not ps.exact_floats and not keep.all():
-        return None  # distinct decimals may share a float
-    idx = np.asarray(cand)[order][keep]
+    srt = np.asarray(cand)[order]
+    if not ps.exact_floats:
+        for j in np.flatnonzero(~keep):  # distinct decimals may share a float
+            if ps.exact(int(srt[j])) != ps.exact(int(srt[j - 1])):
+                return None
+    idx = srt[keep]
     v = v[keep]
     if len(idx) < 3:
         return None
