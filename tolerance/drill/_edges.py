@@ -22,7 +22,7 @@ from reference import InvalidInputError
 
 from ._render import MAX_IMAGE_PIXELS
 
-__all__ = ["read_image", "extract_edges"]
+__all__ = ["read_image", "extract_edges", "refine_edges"]
 
 
 def read_image(path) -> np.ndarray:
@@ -158,7 +158,7 @@ def extract_edges(image, *, sigma: float = 1.5, low: float = 0.1, high: float = 
     return pts, nrm
 
 
-def _local_curvature(p, nrm, radius):
+def _local_curvature(p, nrm, radius, min_cos=0.5):
     """Signed curvature at each edge point from a quadratic fit ``w = c0 + c1 t + c2 t^2``
     to neighbours within ``radius`` (t along the tangent, w along the normal): ``2 c2``,
     positive when the centre of curvature is on the ``+normal`` side."""
@@ -168,7 +168,7 @@ def _local_curvature(p, nrm, radius):
     cnt = np.fromiter((len(x) for x in nb), dtype=np.intp, count=len(p))
     src = np.repeat(np.arange(len(p)), cnt)
     dst = np.fromiter((j for x in nb for j in x), dtype=np.intp, count=int(cnt.sum()))
-    same = (nrm[src] * nrm[dst]).sum(1) > 0.5            # same side of a thin feature
+    same = (nrm[src] * nrm[dst]).sum(1) > min_cos        # same side of a thin feature
     src, dst = src[same], dst[same]
     d = p[dst] - p[src]
     n = nrm[src]
@@ -188,3 +188,136 @@ def _local_curvature(p, nrm, radius):
         sol = np.linalg.solve(M[good], b[good][..., None])[..., 0]
         kappa[good] = 2.0 * sol[:, 2]
     return kappa
+
+
+def refine_edges(image, points, normals, *, half_length: float = 4.0, half_width: float = 5.0,
+                 curvature=None, sigma=None, levels=None, iterations: int = 8,
+                 return_levels: bool = False):
+    """Re-locate edge points by fitting a blurred step to the raw pixels around each.
+
+    For each point ``p`` with unit normal ``n`` (dark to bright) and tangent ``t``, the
+    pixels whose centres lie within ``|t . (q - p)| <= half_length`` and
+    ``|n . (q - p)| <= half_width`` are fitted, by Gauss-Newton, with the model of a
+    straight (or, with ``curvature`` ``k``, parabolic) edge blurred by a Gaussian PSF::
+
+        I(q) = lo + (hi - lo) Phi((w - delta - k s^2 / 2) / sigma),
+        w = n . (q - p),  s = t . (q - p)
+
+    in the four unknowns ``lo, hi, delta, sigma`` (``Phi`` the standard normal
+    distribution function; a pixel's box is folded into ``sigma``).  The point moves to
+    ``p + delta n``.  The raw pixels carry no interpolation or gradient-discretisation
+    bias, which limits gradient-maximum edges (:func:`extract_edges`) to about 0.07 px rms
+    on oblique straight edges; the fit's error is the image noise averaged over
+    ``2 half_length`` pixels of edge.
+
+    Parameters
+    ----------
+    image : ndarray (h, w)
+    points, normals : ndarray (n, 2)
+        Edge points and unit normals, e.g. from :func:`extract_edges`.
+    half_length, half_width : float, keyword-only
+        Half size of the window along and across the edge, pixels.
+    curvature : ndarray (n,), optional, keyword-only
+        Signed curvature of the edge at each point (positive when it bends towards
+        ``+n``); 0 when not given.
+    sigma : float or ndarray (n,), optional, keyword-only
+        Hold the blur at this value instead of fitting it (three unknowns instead of four:
+        less noise in ``delta`` when the blur is known, e.g. from a first pass).
+    levels : pair of ndarray (n,), optional, keyword-only
+        Hold ``lo`` and ``hi`` at these values too (then ``delta`` is the only unknown:
+        the grey levels, which vary slowly along an edge, can be smoothed over a longer
+        stretch of it than the window).
+    iterations : int, keyword-only
+    return_levels : bool, keyword-only
+        Also return ``(lo, hi)``.
+
+    Returns
+    -------
+    points : ndarray (n, 2)
+        The refined points.
+    sigma : ndarray (n,)
+        The fitted blur (pixels) at each point.
+    levels : pair of ndarray (n,)
+        With ``return_levels``: the fitted ``lo`` and ``hi``.
+
+    Examples
+    --------
+    A vertical step at x = 19.3 area-sampled, blurred by 1 px and refined from 19.0:
+
+    >>> from scipy.special import erf
+    >>> x = np.arange(40.0)
+    >>> col = 100 * (0.5 + 0.5 * erf((x - 19.3) / (np.sqrt(2) * np.hypot(1.0, 0.29))))
+    >>> img = np.tile(col, (40, 1))
+    >>> q, s = refine_edges(img, np.array([[19.0, 20.0]]), np.array([[1.0, 0.0]]))
+    >>> round(float(q[0, 0]), 3), round(float(s[0]), 2)
+    (19.3, 1.04)
+    """
+    from scipy.special import ndtr
+    img = np.asarray(image, dtype=np.float64)
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    nrm = np.asarray(normals, dtype=np.float64).reshape(-1, 2)
+    n = len(p)
+    if n == 0:
+        return p.copy(), np.empty(0)
+    H, W = img.shape
+    R = int(math.ceil(math.hypot(half_length, half_width)))
+    oy, ox = np.mgrid[-R:R + 1, -R:R + 1]
+    ci = np.rint(p[:, 1]).astype(np.intp)
+    cj = np.rint(p[:, 0]).astype(np.intp)
+    I = ci[:, None] + oy.ravel()[None, :]
+    J = cj[:, None] + ox.ravel()[None, :]
+    valid = (I >= 0) & (I < H) & (J >= 0) & (J < W)
+    vals = img[np.clip(I, 0, H - 1), np.clip(J, 0, W - 1)]
+    dx = J - p[:, :1]
+    dy = I - p[:, 1:]
+    w = dx * nrm[:, :1] + dy * nrm[:, 1:]
+    s = -dx * nrm[:, 1:] + dy * nrm[:, :1]
+    if curvature is not None:
+        w = w - 0.5 * np.asarray(curvature, dtype=float)[:, None] * s * s
+    use = (valid & (np.abs(s) <= half_length) & (np.abs(w) <= half_width)).astype(float)
+    far = 0.5 * half_width
+    dark = use * (w < -far)
+    bright = use * (w > far)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        lo = (vals * dark).sum(1) / dark.sum(1)
+        hi = (vals * bright).sum(1) / bright.sum(1)
+    lo = np.where(np.isfinite(lo), lo, vals.min(1))
+    hi = np.where(np.isfinite(hi), hi, vals.max(1))
+    fixed_levels = levels is not None
+    if fixed_levels:
+        lo = np.broadcast_to(np.asarray(levels[0], dtype=float), (n,)).copy()
+        hi = np.broadcast_to(np.asarray(levels[1], dtype=float), (n,)).copy()
+    delta = np.zeros(n)
+    fixed = sigma is not None
+    sig = np.broadcast_to(np.asarray(sigma, dtype=float), (n,)).copy() if fixed else np.full(n, 1.0)
+    inv_sqrt2pi = 1.0 / math.sqrt(2.0 * math.pi)
+    for _ in range(iterations):
+        z = (w - delta[:, None]) / sig[:, None]
+        e = ndtr(z)
+        g = np.exp(-0.5 * z * z) * inv_sqrt2pi
+        c = (hi - lo)[:, None]
+        r = (vals - lo[:, None] - c * e) * use
+        cols = [] if fixed_levels else [(1.0 - e) * use, e * use]
+        cols.append(-c * g / sig[:, None] * use)
+        if not fixed:
+            cols.append(-c * g * z / sig[:, None] * use)
+        jac = np.stack(cols, -1)
+        jt = jac.transpose(0, 2, 1)
+        A = jt @ jac + 1e-9 * np.eye(len(cols))
+        b = (jt @ r[..., None])[..., 0]
+        try:
+            step = np.linalg.solve(A, b[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            break
+        step = np.where(np.isfinite(step), step, 0.0)
+        k = 0
+        if not fixed_levels:
+            lo += step[:, 0]
+            hi += step[:, 1]
+            k = 2
+        delta = np.clip(delta + np.clip(step[:, k], -0.5, 0.5), -half_width / 2, half_width / 2)
+        if not fixed:
+            sig = np.clip(sig + np.clip(step[:, k + 1], -0.5, 0.5), 0.2, half_width / 2)
+    if return_levels:
+        return p + delta[:, None] * nrm, sig, (lo, hi)
+    return p + delta[:, None] * nrm, sig

@@ -10,15 +10,16 @@ then :func:`tolerance.drill.measure_drill`.  Points within a guard distance of t
 from __future__ import annotations
 
 import io
+import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from reference import InvalidInputError
 
 from ..ellipse import ellipse_points
-from ._edges import extract_edges, read_image
+from ._edges import _local_curvature, extract_edges, read_image, refine_edges
 from ._measure import DrillMeasurement, measure_drill
 from ._outline import OutlineParts, separate_outline
 from ._render import MAX_IMAGE_PIXELS
@@ -80,7 +81,9 @@ class DrillImageMeasurement:
 def measure_drill_image(image, *, method: str = "geometric", scale: float | None = None,
                         sigma: float = 1.5, seed: int = 0,
                         corner_definition: str = "seed000", guard: float = 3.0,
-                        curvature_correction: bool = True, rng=None) -> DrillImageMeasurement:
+                        curvature_correction: bool = True, rng=None, defects: bool = True,
+                        tolerance=0.5, uncertainty=None,
+                        chip_threshold: float = 0.3) -> DrillImageMeasurement:
     """Measure a micro-drill tip image: sub-pixel edges, separation, then
     :func:`measure_drill`.
 
@@ -108,10 +111,26 @@ def measure_drill_image(image, *, method: str = "geometric", scale: float | None
         Correct the sub-pixel edge positions for the outline's curvature.
     rng : optional, keyword-only
         For stochastic ellipse methods.
+    defects : bool, keyword-only
+        Evaluate the defects (:func:`tolerance.drill.inspect_defects`) on the edge points
+        re-located by :func:`tolerance.drill.refine_edges` (see below).
+    tolerance, uncertainty : number or str, keyword-only
+        ``T`` (default seed 000's 0.5 um) and ``U``, micrometres, for the decisions.
+    chip_threshold : float, keyword-only
+        Smallest departure reported as a chip or burr, pixels.
 
     Returns
     -------
     DrillImageMeasurement
+
+    Notes
+    -----
+    The defects are measured on the edge points re-located by a blurred-step fit to the
+    raw pixels (:func:`tolerance.drill.refine_edges`, 8 px of edge per point).  A cutting
+    edge's points are the outline points within ``max(4, 0.05 b)`` px of its fitted line
+    between the corner's guard and a guard of ``2 + 3 s`` px (``s`` the image's total
+    blur) before its inner end; the margin's, those within the same distance of the
+    ellipse, off the corners' guards and off the edges.
 
     Examples
     --------
@@ -123,7 +142,11 @@ def measure_drill_image(image, *, method: str = "geometric", scale: float | None
     True
     """
     img = np.asarray(image, dtype=np.float64)
-    pts, _ = extract_edges(img, sigma=sigma, curvature_correction=curvature_correction)
+    if defects:
+        from ._measure import _check_defect_options
+        _check_defect_options(tolerance, uncertainty, chip_threshold)
+    pts, nrm, blur = extract_edges(img, sigma=sigma, curvature_correction=curvature_correction,
+                                   return_blur=True)
     parts = separate_outline(pts, seed=seed)
     p = parts.points
     margin, e1, e2 = parts.margin.copy(), parts.edge1.copy(), parts.edge2.copy()
@@ -131,11 +154,12 @@ def measure_drill_image(image, *, method: str = "geometric", scale: float | None
     m = None
     for _ in range(3):
         m = measure_drill(p[margin], (p[e1], p[e2]), contour=contour, method=method,
-                          scale=scale, corner_definition=corner_definition, rng=rng)
+                          scale=scale, corner_definition=corner_definition, rng=rng,
+                          defects=False)
         # leave the rounding out: points near A or C that are off both fits
         keep = np.ones(len(p), bool)
         for cor in m.corners.values():
-            reach = guard * max(cor.seed000_px, 1.0) * 2.5 + 2.0
+            reach = _corner_reach(cor, guard)
             keep &= np.hypot(p[:, 0] - cor.point[0], p[:, 1] - cor.point[1]) > reach
         nm, n1, n2 = parts.margin & keep, parts.edge1 & keep, parts.edge2 & keep
         if np.array_equal(nm, margin) and np.array_equal(n1, e1) and np.array_equal(n2, e2):
@@ -145,9 +169,130 @@ def measure_drill_image(image, *, method: str = "geometric", scale: float | None
     if (m.corners["A"].point[0], m.corners["A"].point[1]) > (m.corners["C"].point[0], m.corners["C"].point[1]):
         e1, e2 = e2, e1
         m = measure_drill(p[margin], (p[e1], p[e2]), contour=contour, method=method,
-                          scale=scale, corner_definition=corner_definition, rng=rng)
+                          scale=scale, corner_definition=corner_definition, rng=rng,
+                          defects=False)
+    if defects:
+        m = replace(m, defects=_image_defects(img, m, p, nrm, blur, (e1, e2), guard,
+                                              scale=scale, tolerance=tolerance,
+                                              uncertainty=uncertainty,
+                                              chip_threshold=chip_threshold,
+                                              corner_definition=corner_definition))
     return DrillImageMeasurement(measurement=m, parts=parts, margin_used=margin,
                                  edges_used=(e1, e2), image_shape=tuple(img.shape))
+
+
+#: half the length of edge each refined point is fitted to, pixels
+HALF_LENGTH = 4.0
+#: the same where the outline is nominal over that length (no chip, burr, corner or end)
+HALF_LENGTH_LONG = 6.0
+#: radius of the neighbourhood the refined outline's curvature is read from, pixels
+CURVATURE_RADIUS = 6.0
+#: a local curvature closer than this to the nominal outline's is taken as the nominal, 1/px
+KAPPA_SNAP = 0.01
+#: radius over which the edge's grey levels are averaged, pixels
+LEVELS_RADIUS = 12.0
+
+
+def _corner_reach(cor, guard):
+    """How far around a corner the points belong to its rounding (not margin, not edge)."""
+    return guard * max(cor.seed000_px, 1.0) * 2.5 + 2.0
+
+
+def _nominal_curvature(m, q, nrm):
+    """Curvature of the nominal outline at points ``q`` (positive towards ``+nrm``, the
+    face): the margin ellipse's ``a b / (a^2 sin^2 t + b^2 cos^2 t)^(3/2)`` for points
+    near it and facing like it, 0 elsewhere (the cutting edges are straight)."""
+    fit = m.margin
+    a, b = fit.semi_axes
+    ca, sa = math.cos(fit.angle), math.sin(fit.angle)
+    dx, dy = q[:, 0] - fit.center[0], q[:, 1] - fit.center[1]
+    u, w = ca * dx + sa * dy, -sa * dx + ca * dy
+    t = np.arctan2(w / b, u / a)
+    k = a * b / (a * a * np.sin(t) ** 2 + b * b * np.cos(t) ** 2) ** 1.5
+    inward = -(dx * nrm[:, 0] + dy * nrm[:, 1]) > 0.9 * np.hypot(dx, dy)
+    near = np.abs(fit.residuals(q)) < max(4.0, 0.05 * min(a, b))
+    return np.where(near & inward, k, 0.0)
+
+
+def _image_defects(img, m, p, nrm, blur, edges_used, guard, *, scale, tolerance, uncertainty,
+                   chip_threshold, corner_definition):
+    """:func:`inspect_defects` on the refined outline points of an image."""
+    from ._defects import inspect_defects
+    # the curvature of the refined outline (the gradient-maximum points carry a 0.07 px
+    # wobble that a local fit turns into curvature noise), then the refinement with it
+    q0, s0, (lo, hi) = refine_edges(img, p, nrm, half_length=HALF_LENGTH, return_levels=True)
+    # neighbours facing within 25 degrees: the same stretch of outline, not the next one
+    kappa = _local_curvature(q0, nrm, radius=CURVATURE_RADIUS, min_cos=0.9)
+    # where the outline follows the nominal one (a cutting edge: 0; the margin: the
+    # ellipse's curvature) the nominal curvature is used unless the local one departs
+    # from it by more than KAPPA_SNAP: the local estimate's noise would enter every point
+    kappa = np.where(np.abs(kappa - _nominal_curvature(m, q0, nrm)) > KAPPA_SNAP, kappa,
+                     _nominal_curvature(m, q0, nrm))
+    # grey levels vary slowly (illumination): their median over LEVELS_RADIUS of outline
+    # facing the same way (a median, so that the ends of a stretch, where the step model
+    # fails, do not pull it)
+    from scipy.spatial import cKDTree
+    nb = cKDTree(q0).query_ball_point(q0, LEVELS_RADIUS)
+    lo_s, hi_s = lo.copy(), hi.copy()
+    for i, js in enumerate(nb):
+        js = np.asarray(js)
+        js = js[(nrm[js] @ nrm[i]) > 0.9]
+        if len(js):
+            lo_s[i] = np.median(lo[js])
+            hi_s[i] = np.median(hi[js])
+    fixed = dict(curvature=kappa, sigma=float(np.median(s0)), levels=(lo_s, hi_s))
+    q, _ = refine_edges(img, p, nrm, half_length=HALF_LENGTH, **fixed)
+    # where the outline is nominal over the whole longer window (no chip, burr, corner or
+    # end near), the longer window: less noise, and nothing it could blur
+    nominal = np.abs(kappa - _nominal_curvature(m, q0, nrm)) <= KAPPA_SNAP
+    dev = np.abs(m.margin.residuals(q0))
+    for ln in m.edges:
+        dev = np.minimum(dev, np.abs(ln.distance(q0)))
+    nominal &= dev < 0.5 * chip_threshold
+    tree = cKDTree(q0)
+    bad = tree.query_ball_point(q0[~nominal], HALF_LENGTH_LONG + 1.0)
+    calm = nominal.copy()
+    for js in bad:
+        calm[js] = False
+    if calm.any():
+        q[calm], _ = refine_edges(img, p[calm], nrm[calm], half_length=HALF_LENGTH_LONG,
+                                  curvature=kappa[calm], sigma=fixed["sigma"],
+                                  levels=(lo_s[calm], hi_s[calm]))
+    reach = {k: _corner_reach(c, guard) for k, c in m.corners.items()}
+    band = max(4.0, 0.05 * min(m.semi_axes))
+    end_guard = 2.0 + 3.0 * blur + HALF_LENGTH_LONG
+    on_edge = np.zeros(len(q), bool)
+    lips = []
+    for key, ln, used in zip(("A", "C"), m.edges, edges_used):
+        A = np.array(m.corners[key].point)
+        d = np.array(ln.direction)
+        t = (q - A) @ d
+        if np.median(t[used]) < 0:
+            d, t = -d, -t
+        t_end = float(np.max(t[used]))
+        sel = (np.abs(ln.distance(q)) < band) & (t > reach[key] + HALF_LENGTH_LONG) & \
+            (t < t_end - end_guard)
+        lips.append(q[sel])
+        on_edge |= (np.abs(ln.distance(q)) < band) & (t > -band) & (t < t_end + band)
+    near_corner = np.zeros(len(q), bool)
+    for key, c in m.corners.items():
+        near_corner |= np.hypot(q[:, 0] - c.point[0], q[:, 1] - c.point[1]) <= reach[key]
+    # the margin's points: near the ellipse, off the edges and corners, and facing like it
+    # (the flutes' heels meet the margin at an angle: their points and the blurred junction
+    # face another way)
+    fit = m.margin
+    ca, sa = math.cos(fit.angle), math.sin(fit.angle)
+    dx, dy = q[:, 0] - fit.center[0], q[:, 1] - fit.center[1]
+    gu = (ca * dx + sa * dy) / fit.semi_axes[0] ** 2
+    gw = (-sa * dx + ca * dy) / fit.semi_axes[1] ** 2
+    gx, gy = ca * gu - sa * gw, sa * gu + ca * gw
+    facing = -(nrm[:, 0] * gx + nrm[:, 1] * gy) > math.cos(math.radians(35)) * np.hypot(gx, gy)
+    mar = (np.abs(fit.residuals(q)) < band) & ~on_edge & ~near_corner & facing
+    values = {k: (c.seed000_px if corner_definition == "seed000" else c.seed001_px)
+              for k, c in m.corners.items()}
+    return inspect_defects(q[mar], lips, {k: c.point for k, c in m.corners.items()},
+                           corner_values=values, scale=scale, tolerance=tolerance,
+                           uncertainty=uncertainty, chip_threshold=chip_threshold)
 
 
 #: Formats of the overlay picture, by file extension.

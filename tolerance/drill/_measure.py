@@ -241,6 +241,9 @@ class DrillMeasurement:
         Which corner value the JSON reports as ``px`` (``"seed000"`` or ``"seed001"``).
     diameter_mean_px : float
         Twice the mean distance of the margin points from the centre.
+    defects : DrillDefects or None
+        Eccentricity, lip straightness, chips and burrs and the decisions on them
+        (:func:`tolerance.drill.inspect_defects`); ``None`` when not evaluated.
 
     Examples
     --------
@@ -271,6 +274,7 @@ class DrillMeasurement:
     scale: float | None
     corner_definition: str = "seed000"
     diameter_mean_px: float = float("nan")
+    defects: object = None
 
     def um(self, px: float) -> float | None:
         """A length in pixels converted to micrometres (``None`` without a scale).
@@ -329,7 +333,8 @@ class DrillMeasurement:
         dict
             ``schema``, ``center``, ``diameter`` (px, mm, um, definition, mean-radius
             values), ``semi_axes``, ``corners`` (both seeds' values for A and C),
-            ``method``, ``scale_um_per_px``, ``margin`` and ``edges``.
+            ``method``, ``scale_um_per_px``, ``margin``, ``edges`` and, when evaluated,
+            ``defects`` (:meth:`tolerance.drill.DrillDefects.to_dict`).
 
         Examples
         --------
@@ -357,7 +362,7 @@ class DrillMeasurement:
                             "circle_px": c.seed001_circle_px,
                             "circle_um": self.um(c.seed001_circle_px)},
             }
-        return {
+        doc = {
             "schema": "tolerance.drill/1",
             "center": list(self.center),
             "diameter": {"px": self.diameter_px, "mm": self.diameter_mm,
@@ -376,6 +381,9 @@ class DrillMeasurement:
             "edges": [{"line": list(e.coefficients), "rms": e.rms, "n_points": e.n_points}
                       for e in self.edges],
         }
+        if self.defects is not None:
+            doc["defects"] = self.defects.to_dict()
+        return doc
 
 
 def _corner_point(fit: EllipseFit, line: EdgeLine, edge_pts: np.ndarray, label: str):
@@ -458,9 +466,24 @@ def _seed001_corner(fit, A, line, contour, window_deg, edge_pts, mean_radius):
     return best_val, best_pt, circ
 
 
+def _check_defect_options(tolerance, uncertainty, chip_threshold):
+    """``InvalidInputError`` naming the option for limits or a threshold that cannot be used."""
+    from ..report._decision import check_limits
+    try:
+        check_limits(tolerance, uncertainty)
+    except ValueError as exc:
+        raise InvalidInputError(f"tolerance: {exc}") from None
+    if not (isinstance(chip_threshold, (int, float)) and math.isfinite(chip_threshold)
+            and chip_threshold > 0):
+        raise InvalidInputError(f"chip_threshold must be a positive number of pixels; got "
+                                f"{chip_threshold!r}")
+
+
 def measure_drill(margin, edges, *, contour=None, method: str = "geometric",
                   scale: float | None = None, corner_definition: str = "seed000",
-                  window_deg: float = 15.0, rng=None) -> DrillMeasurement:
+                  window_deg: float = 15.0, rng=None, defects: bool = True,
+                  tolerance=0.5, uncertainty=None,
+                  chip_threshold: float = 0.3) -> DrillMeasurement:
     """Measure a micro-drill tip from margin points and the two cutting-edge point sets.
 
     Fits the margin ellipse with ``method`` (any name of
@@ -487,6 +510,14 @@ def measure_drill(margin, edges, *, contour=None, method: str = "geometric",
         Angular reach of seed 001's "near the cutting edge".
     rng : numpy Generator or int, optional
         Passed to stochastic ellipse methods (the seed fitters).
+    defects : bool
+        Evaluate the defects (:func:`tolerance.drill.inspect_defects` on ``margin`` and
+        ``edges`` as given) into :attr:`DrillMeasurement.defects`.
+    tolerance, uncertainty : number or str
+        ``T`` (default seed 000's 0.5 um) and ``U`` in micrometres for the defects'
+        ISO 14253-1 decisions (they need ``scale``).
+    chip_threshold : float
+        Smallest departure from the references reported as a chip or burr, pixels.
 
     Returns
     -------
@@ -510,6 +541,7 @@ def measure_drill(margin, edges, *, contour=None, method: str = "geometric",
         if not (isinstance(scale, (int, float)) and math.isfinite(scale) and scale > 0):
             raise InvalidInputError(f"scale must be a positive number of um per pixel; got {scale!r}")
         scale = float(scale)
+    _check_defect_options(tolerance, uncertainty, chip_threshold)
     try:
         e_list = list(edges)
     except TypeError:
@@ -544,7 +576,15 @@ def measure_drill(margin, edges, *, contour=None, method: str = "geometric",
                                 seed000_nearest=(float(cp[i, 0]), float(cp[i, 1])),
                                 seed001_px=v001, seed001_point=p001,
                                 seed001_circle_px=c001)
+    found = None
+    if defects:
+        from ._defects import inspect_defects
+        values = {k: (c.seed000_px if corner_definition == "seed000" else c.seed001_px)
+                  for k, c in corners.items()}
+        found = inspect_defects(mp, eps, {k: c.point for k, c in corners.items()},
+                                corner_values=values, scale=scale, tolerance=tolerance,
+                                uncertainty=uncertainty, chip_threshold=chip_threshold)
     return DrillMeasurement(method=method, margin=fit, edges=lines, center=fit.center,
                             semi_axes=fit.semi_axes, diameter_px=2.0 * fit.semi_axes[0],
                             corners=corners, scale=scale, corner_definition=corner_definition,
-                            diameter_mean_px=2.0 * mean_radius)
+                            diameter_mean_px=2.0 * mean_radius, defects=found)

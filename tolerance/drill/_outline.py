@@ -5,7 +5,9 @@ Separation
     The margin is the largest set of points consistent with one ellipse (seeded RANSAC over
     5-point direct fits, then iterated orthogonal refits with a 3-sigma band); the cutting
     edges are the two largest straight runs among the remaining points (seeded RANSAC over
-    point pairs, the longest contiguous run).  No margin arc (fewer than 20 % of the edge
+    point pairs, the longest contiguous run; runs on one line separated by gaps of up to
+    ``max_gap`` count as one, so that a chip, whose points leave the line, does not cut a
+    cutting edge in two).  No margin arc (fewer than 20 % of the edge
     points on one ellipse, or an arc under 45 degrees) or fewer than two straight edges is an
     error, never a guess.
 """
@@ -95,11 +97,30 @@ def _refine_margin(p, mask, band_min):
     return fit, mask
 
 
-def _ransac_line(p, rng, tol, iters=400, max_score=4000):
+def _longest_run(ts, max_gap, step=4.0):
+    """``(lo, hi)``: the slice of sorted coordinates ``ts`` holding the most points whose
+    neighbours are at most ``step`` apart, runs separated by at most ``max_gap`` joined."""
+    breaks = np.flatnonzero(np.diff(ts) > step)
+    starts = np.concatenate([[0], breaks + 1])
+    ends = np.concatenate([breaks + 1, [len(ts)]])
+    # join consecutive runs across gaps of at most max_gap (a chip's length)
+    js, je = [int(starts[0])], [int(ends[0])]
+    for a, b in zip(starts[1:], ends[1:]):
+        if ts[a] - ts[je[-1] - 1] <= max_gap:
+            je[-1] = int(b)
+        else:
+            js.append(int(a))
+            je.append(int(b))
+    sizes = [e - b for b, e in zip(js, je)]
+    k = int(np.argmax(sizes))
+    return js[k], je[k]
+
+
+def _ransac_line(p, rng, tol, iters=400, max_score=4000, max_gap=4.0):
     n = len(p)
     if n > max_score:   # score on a subset, then take the run on all points
         sub = rng.choice(n, max_score, replace=False)
-        run, _ = _ransac_line(p[sub], rng, tol, iters, max_score)
+        run, _ = _ransac_line(p[sub], rng, tol, iters, max_score, max_gap)
         if run is None:
             return None, 0
         q = p[sub][run]
@@ -109,13 +130,9 @@ def _ransac_line(p, rng, tol, iters=400, max_score=4000):
         t = (p - np.array(ln.point)) @ np.array(ln.direction)
         idx = np.flatnonzero(inl)
         order = np.argsort(t[idx])
-        ts = t[idx][order]
-        breaks = np.flatnonzero(np.diff(ts) > 4.0)
-        starts = np.concatenate([[0], breaks + 1])
-        ends = np.concatenate([breaks + 1, [len(ts)]])
-        k = int(np.argmax(ends - starts))
+        lo, hi = _longest_run(t[idx][order], max_gap)
         out = np.zeros(n, bool)
-        out[idx[order[starts[k]:ends[k]]]] = True
+        out[idx[order[lo:hi]]] = True
         return out, int(out.sum())
     best, best_count = None, 0
     for _ in range(iters):
@@ -131,21 +148,18 @@ def _ransac_line(p, rng, tol, iters=400, max_score=4000):
         t = (p[inl] - p[i]) @ (d / L)
         idx = np.flatnonzero(inl)
         order = np.argsort(t)
-        ts = t[order]
-        breaks = np.flatnonzero(np.diff(ts) > 4.0)
-        starts = np.concatenate([[0], breaks + 1])
-        ends = np.concatenate([breaks + 1, [len(ts)]])
-        k = int(np.argmax(ends - starts))
-        cnt = int(ends[k] - starts[k])
+        lo, hi = _longest_run(t[order], max_gap)
+        cnt = hi - lo
         if cnt > best_count:
             best_count = cnt
             run = np.zeros(n, bool)
-            run[idx[order[starts[k]:ends[k]]]] = True
+            run[idx[order[lo:hi]]] = True
             best = run
     return best, best_count
 
 
-def separate_outline(points, *, seed: int = 0, tol: float = 1.0) -> OutlineParts:
+def separate_outline(points, *, seed: int = 0, tol: float = 1.0,
+                     max_gap: float | None = None) -> OutlineParts:
     """Split sub-pixel outline points into margin arc and the two cutting edges.
 
     Raises ``InvalidInputError`` when no margin arc or fewer than two straight edges are
@@ -160,6 +174,9 @@ def separate_outline(points, *, seed: int = 0, tol: float = 1.0) -> OutlineParts
     tol : float, keyword-only
         RANSAC inlier distance of the margin ellipse, pixels; the margin refits keep the
         points within ``max(3 sigma, tol / 2)`` of the ellipse, the lines use ``tol / 2``.
+    max_gap : float, optional, keyword-only
+        Longest gap (pixels) along a cutting edge bridged by one edge (a chip); default
+        half the margin ellipse's minor semi-axis.
 
     Returns
     -------
@@ -204,6 +221,8 @@ def separate_outline(points, *, seed: int = 0, tol: float = 1.0) -> OutlineParts
             "image: no margin arc found (best ellipse: longest continuous arc "
             f"{math.degrees(longest):.0f} degrees, axis ratio {ratio:.2f}, "
             f"{int(mask.sum())} of {n} points); not a drill tip")
+    if max_gap is None:
+        max_gap = 0.5 * min(fit.semi_axes)
     rest = ~mask
     lines = []
     avail = rest.copy()
@@ -211,7 +230,7 @@ def separate_outline(points, *, seed: int = 0, tol: float = 1.0) -> OutlineParts
         idx = np.flatnonzero(avail)
         if len(idx) < 10:
             break
-        run, cnt = _ransac_line(p[idx], rng, 0.5 * tol)
+        run, cnt = _ransac_line(p[idx], rng, 0.5 * tol, max_gap=max_gap)
         if run is None or cnt < max(10, 0.02 * n):
             break
         sel = np.zeros(n, bool)
