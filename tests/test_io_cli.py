@@ -25,7 +25,8 @@ def subcommands(parser):
 def test_command_table_is_the_modules_own():
     parser = _main.build_parser()
     helps, action = subcommands(parser)
-    assert helps == {name: text for name, (_, text) in _main._COMMANDS.items()}
+    assert helps == {name: text for name, (_, text) in _main._COMMANDS.items()}, (
+        "every subcommand's name, module and help go in _COMMANDS (tolerance/cli/_main.py)")
     assert list(helps) == list(_main._COMMANDS)  # the same order in --help
     for name, (module, _) in _main._COMMANDS.items():
         assert action.choices[name].get_default("func").__module__ == module

@@ -17,7 +17,9 @@ Exit codes (documented in ``tolerance --help`` and the README):
 Each subcommand lives in its own private module ``tolerance/cli/_<name>.py`` (the three
 3-D elements, sphere, cylinder and cone, share ``_element.py``) exposing
 ``register(subparsers)``, which adds its parser and sets ``func`` (``args -> int``) as the
-parser default.  Add the module name to ``_SUBCOMMAND_MODULES`` to make it available.
+parser default.  Add the module name to ``_SUBCOMMAND_MODULES`` to make it available, and
+each command it registers to ``_COMMANDS`` (name, module, one-line help): a run then
+imports only that module, and ``tolerance --help`` none.
 """
 
 from __future__ import annotations
