@@ -82,7 +82,8 @@ def sanger_ellipse(points, *, seed=None, rng=None, coordinates: str = "normalise
     online ``delta`` ~ 2e-5 on the drill margins: it measures neuron 1, amplified ~300
     times, while the power is off by only ``delta^2 mu_5 / mu_6`` ~ 4e-5.)  From the two powers the network estimates ``kappa``; when
     ``kappa > 1/2`` the eps2 rule no longer bounds the angle by ``eps2`` (batch: the two
-    smallest eigenvalues of ``R`` closer than ``lambda_5 / lambda_6 = 2``, online 1.44), and
+    smallest eigenvalues of ``R`` closer than ``lambda_5 / lambda_6 = 2``, online
+    ``1 / (1 - ln 2) = 3.26``), and
     at ``lambda_5 / lambda_6 < 1 / (1 - eps2)`` it would stop at any angle: the network
     cannot separate the minor component, and the result says so (``converged=False``).
 
