@@ -63,20 +63,19 @@ def _hull_from_sample(ps: PointSet, inside, k):
     proved strictly inside ``H_s`` (one compiled pass over the fan of the verifier,
     :func:`reference.verifier.circle_mic.hull_outside`) contain every vertex of the hull
     (a point strictly inside ``H_s``, whose vertices are data points, is interior), so the
-    exact chain on them is the hull.  ``None`` when a step could not be decided in floats."""
+    exact chain on them is the hull.  ``None`` when the sample's hull has no fan."""
     step = max(1, ps.n // 65536)
     sample = np.arange(0, ps.n, step)
     vs = np.ascontiguousarray(ps.values[sample])
     cs = sample[k.fan_candidates(vs, float(inside[0]), float(inside[1]),
                                  max(64, min(1 << 14, len(sample) // 16)))]
-    hs = _fast_chain(ps, cs, k)
-    if hs is None:
-        return None
-    fan = fan_of(ps, np.asarray(hs, dtype=np.intp))
+    hs = _fast_chain(ps, cs, k) or _monotone_chain(ps, cs)
+    fan = fan_of(ps, np.asarray(hs, dtype=np.intp)) if len(hs) >= 3 else None
     if fan is None:
         return None
     rest, _ = fan_rest(ps, fan)
-    return _fast_chain(ps, np.union1d(rest, hs), k)
+    cand = np.union1d(rest, hs)
+    return _fast_chain(ps, cand, k) or _monotone_chain(ps, cand)
 
 
 def _fast_chain(ps: PointSet, cand, k):
@@ -108,26 +107,57 @@ def _fast_chain(ps: PointSet, cand, k):
 
 
 def _monotone_chain(ps: PointSet, idx):
-    idx = sorted(set(idx), key=lambda i: (ps.exact(i)[0], ps.exact(i)[1]))
-    # drop exact duplicates
-    uniq = []
-    for i in idx:
-        if not uniq or ps.exact(uniq[-1]) != ps.exact(i):
-            uniq.append(i)
+    """Andrew's monotone chain with exact decisions: the points sorted by their exact
+    coordinates (the float order when no two distinct points share a float), exact
+    duplicates dropped, every turn by the float orientation filter of the verifier and,
+    where it cannot decide, in rationals."""
+    idx = np.unique(np.asarray(list(idx), dtype=np.intp))
+    v = ps.values[idx]
+    order = np.lexsort((v[:, 1], v[:, 0]))
+    idx, v = idx[order], v[order]
+    same = np.flatnonzero(np.all(v[1:] == v[:-1], axis=1)) + 1
+    if not ps.exact_floats and any(ps.exact(int(idx[j])) != ps.exact(int(idx[j - 1]))
+                                   for j in same):
+        # distinct decimals sharing a float: sort by the exact values
+        ex = sorted(set(int(i) for i in idx), key=lambda i: ps.exact(i))
+        uniq = []
+        for i in ex:
+            if not uniq or ps.exact(uniq[-1]) != ps.exact(i):
+                uniq.append(i)
+        idx = np.asarray(uniq, dtype=np.intp)
+    else:
+        keep = np.ones(len(idx), dtype=bool)
+        keep[same] = False
+        idx = idx[keep]
+    xs, ys = ps.values[idx, 0].tolist(), ps.values[idx, 1].tolist()
+    e = ps.representation_error()
 
-    def turn(a, b, c):
-        return int(orient_signs(ps, [a], [b], p_idx=[c])[0])
+    def turn(a, b, c):  # positions in idx
+        ex, ey = xs[b] - xs[a], ys[b] - ys[a]
+        qx, qy = xs[c] - xs[a], ys[c] - ys[a]
+        t1, t2 = ex * qy, ey * qx
+        ea = 2 * e + U * max(abs(ex), abs(ey))
+        eq = 2 * e + U * max(abs(qx), abs(qy))
+        bound = 1.01 * (ea * (abs(qx) + abs(qy)) + eq * (abs(ex) + abs(ey)) + 2 * ea * eq
+                        + 4 * U * (abs(t1) + abs(t2)))
+        if t1 - t2 > bound:
+            return 1
+        if t1 - t2 < -bound:
+            return -1
+        A, B, C = (ps.exact(int(idx[k])) for k in (a, b, c))
+        q = (B[0] - A[0]) * (C[1] - A[1]) - (B[1] - A[1]) * (C[0] - A[0])
+        return (q > 0) - (q < 0)
 
     lower, upper = [], []
-    for i in uniq:
+    for i in range(len(idx)):
         while len(lower) >= 2 and turn(lower[-2], lower[-1], i) <= 0:
             lower.pop()
         lower.append(i)
-    for i in reversed(uniq):
+    for i in reversed(range(len(idx))):
         while len(upper) >= 2 and turn(upper[-2], upper[-1], i) <= 0:
             upper.pop()
         upper.append(i)
-    return lower[:-1] + upper[:-1]
+    return [int(idx[k]) for k in lower[:-1] + upper[:-1]]
 
 
 def maximum_inscribed_circle(points, *, max_exchanges: int = 200) -> CircleResult:
