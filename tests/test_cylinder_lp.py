@@ -124,6 +124,7 @@ def test_mc_lp_bound_below_every_sampled_axis():
     c = P - o
     d = np.linalg.norm(c - np.outer(c @ a, a), axis=1)
     assert res.bounds[0] <= float(d.max()) * (1 + 1e-12)
+    assert res.verdict is Verdict.CERTIFIED, res.verification.reason  # MC closes too
 
 
 def test_random_weights_give_valid_weaker_bounds(lp_case):

@@ -80,7 +80,7 @@ def _solve(A3, cbar, h, T, mc, fix=None):
         y2, z2 = np.zeros(n), np.zeros(z.size)
         y2[sy], z2[sz] = sol[:sy.size], sol[sy.size:]
         y, z = y2, z2
-    val = float(res.x[4] - (0 if mc else res.x[5])) * 1.0
+    val = float(res.x[4] + R0) if mc else float(res.x[4] - res.x[5])
     return val, xi[:2] * h, xi[2:] * T, y, z
 
 
