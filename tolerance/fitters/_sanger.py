@@ -106,8 +106,8 @@ def sanger_ellipse(points, *, seed=None, rng=None, coordinates: str = "normalise
     coordinates : {"normalised", "raw"}
         Default ``"normalised"`` (centred, unit RMS radius; Hartley's normalisation up to
         the factor ``sqrt 2``).  On raw pixel coordinates ``R`` has a condition number near
-        1e16: ``C`` cannot be formed accurately and the published network's sixth neuron
-        has no usable signal.
+        1e16: the published network's sixth neuron has no usable signal, the inverse
+        variant lands ~1e-7 rad off (100 times farther than normalised).
     eps1 : float
         Published threshold 0.002 on the output statistics.  Published variant: a neuron
         with lateral weights may stop only when every correlation coefficient
