@@ -213,7 +213,17 @@ def read_cell(c, n: int, mc: bool = False):
 def cell_coordinates(ps: PointSet, cell, o):
     """The cell's subset in the frame ``(e1, e2, u0)`` of its direction about ``o``, exactly:
     ``([(x, y, z)], sin_hi, omc_hi)`` with :func:`cell_angle`'s bounds; ``None`` when the
-    cell is too wide for its direction."""
+    cell is too wide for its direction.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ps = PointSet(np.array([[0.0, 0.0, 2.0], [1.0, 0.0, 0.0]]))
+    >>> pts, s, c = cell_coordinates(ps, (2, 3, 4, 4, Fraction(0), Fraction(0), [0, 1]),
+    ...                              [Fraction(0)] * 3)
+    >>> pts[0][2], abs(pts[1][0]) + abs(pts[1][1]), 0 < s < 1
+    (Fraction(2, 1), Fraction(1, 1), True)
+    """
     f, k, i, j, X, Y, sub = cell[:7]
     u = stereo_direction(X, Y)
     ang = cell_angle(u, cell_corners(f, k, i, j))
@@ -248,7 +258,22 @@ def project_cell(ps: PointSet, cell, o):
 
 
 def lp_lower(ps: PointSet, cell, o, V: float, mc: bool) -> float:
-    """The LP cell's bound (:func:`reference.verifier.cylinder_lp.lp_cell_lower`)."""
+    """The LP cell's bound (:func:`reference.verifier.cylinder_lp.lp_cell_lower`) over the
+    axes whose direction is in the cell, about the claimed axis point ``o``.
+
+    Examples
+    --------
+    Four points of a unit circle at heights 0 and 1 (a cylinder of radius 1 along ``e_z``,
+    whose frame is ``-e_x, e_y``), a small cell about ``e_z``, uniform weights:
+
+    >>> import numpy as np
+    >>> ring = [[1, 0], [0, 1], [-1, 0], [0, -1]]
+    >>> ps = PointSet(np.array([[x, y, z] for z in (0.0, 1.0) for x, y in ring]))
+    >>> lp = ((Fraction(0), Fraction(0)), Fraction(1, 1000), (((1,) * 8, ()),) * 5, None)
+    >>> cell = (2, 12, 2048, 2048, Fraction(0), Fraction(0), list(range(8)), lp)
+    >>> 0.99 < lp_lower(ps, cell, [Fraction(0)] * 3, 1.0, True) <= 1.0
+    True
+    """
     got = cell_coordinates(ps, cell, o)
     if got is None:
         return -math.inf

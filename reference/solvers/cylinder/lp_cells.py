@@ -86,7 +86,35 @@ def _solve(A3, cbar, h, T, mc, fix=None):
 
 def propose(ps, cell, C, method: str, target: float, slack: float, hb: float):
     """An LP cell ``cell + [lp]`` and its exact bound (the verifier's), or ``None`` when the
-    cell is too wide or its linear model cannot reach ``target``."""
+    cell is too wide or its linear model cannot reach ``target``.
+
+    Parameters
+    ----------
+    ps : PointSet
+    cell : list
+        ``[face, level, i, j, X, Y, subset]`` (floats ``X, Y``).
+    C : sequence of Fraction
+        The claimed axis point.
+    method : {"MZ", "MC"}
+    target, slack : float
+        The verifier's target and slack for the claim.
+    hb : float
+        Half-width of the first box of offsets.
+
+    Examples
+    --------
+    Eight points of a unit circle at heights 0 and 1, a cell of ``1e-6`` rad about ``e_z``:
+
+    >>> import numpy as np
+    >>> from reference.exact.points import PointSet
+    >>> t = np.arange(8) * np.pi / 4
+    >>> ps = PointSet(np.array([[np.cos(a), np.sin(a), z] for z in (0.0, 1.0) for a in t]))
+    >>> got = propose(ps, [2, 20, 2 ** 19, 2 ** 19, 0.0, 0.0, list(range(16))],
+    ...               [Fraction(0)] * 3, "MC", 1.0 - 1e-9, 1e-9, 1e-3)
+    >>> bound, cell = got
+    >>> 1.0 - 1e-9 <= bound <= 1.0, sorted(cell[7])
+    (True, ['center', 'duals', 'h', 'tilt'])
+    """
     mc = method == "MC"
     f, k, i, j, X, Y, sub = cell[:7]
     got = cell_coordinates(ps, (f, k, i, j, Fraction(X), Fraction(Y), sub), C)
@@ -137,7 +165,16 @@ def polish_axis(v, o, a, method: str, k: int = 12):
     """The axis moved to the minimum of the linear model on nested boxes (relative sizes
     ``1e-5 .. 1e-11``): HiGHS solves each to its tolerance relative to the box, so the
     nested boxes reach the float resolution the sequential LP's single box does not.
-    Returns ``(o, a)``, unchanged unless the float zone about the new axis is smaller."""
+    Returns ``(o, a)``, unchanged unless the float zone about the new axis is smaller.
+
+    Examples
+    --------
+    >>> t = np.arange(12) * np.pi / 6
+    >>> v = np.array([[np.cos(a), np.sin(a), z] for z in (0.0, 2.0) for a in t])
+    >>> o, a = polish_axis(v, np.array([1e-6, 0, 1.0]), np.array([1e-6, 0, 1.0]), "MZ")
+    >>> bool(np.abs(o[:2]).max() < 1e-12 and abs(a[0] / a[2]) < 1e-12)
+    True
+    """
     from reference.solvers.cylinder._common import distances, frame
     mc = method == "MC"
 
