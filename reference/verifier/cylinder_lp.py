@@ -89,17 +89,25 @@ MAX_TILT = Fraction(1, 8)
 FACES = ((0, 1), (0, -1), (1, 1), (1, -1))
 
 
+def _num(x, what):
+    # every value of an LP part is valid whatever it is (it can only weaken the bound), so
+    # it is rounded to a float: a 4096-digit rational costs no more than a float
+    return Fraction(float(claim_number(x, what)))
+
+
 def _two(obj, what):
     if isinstance(obj, (str, bytes)) or not hasattr(obj, "__len__") or len(obj) != 2:
         raise CertificateFormatError(f"LP cell {what} must be two numbers")
-    return claim_number(obj[0], f"LP {what}"), claim_number(obj[1], f"LP {what}")
+    return _num(obj[0], f"LP {what}"), _num(obj[1], f"LP {what}")
 
 
 def read_lp(obj, s: int, mc: bool):
     """``(cbar, h, duals, tilt)`` from a cell's LP part: a mapping with ``center`` (two exact
     numbers), ``h > 0``, ``duals``, five pairs ``[y, z]`` of nonnegative weights over the
     cell's subset (``z`` empty for MC), and optionally ``tilt`` (two numbers: a tilt at which
-    ``f(0, tilt)`` bounds ``F(0)``; ignored outside the cell's tilt box).
+    ``f(0, tilt)`` bounds ``F(0)``; ignored outside the cell's tilt box).  Every value is
+    rounded to a float (any value is valid, so rounding cannot make a bound false; it
+    bounds the cost of the rational arithmetic).
 
     Examples
     --------
@@ -112,7 +120,7 @@ def read_lp(obj, s: int, mc: bool):
         raise CertificateFormatError("a cell's LP part is a mapping {center, h, duals}")
     cbar = _two(obj.get("center"), "center")
     tilt = _two(obj["tilt"], "tilt") if "tilt" in obj else None
-    h = claim_number(obj.get("h"), "LP h")
+    h = _num(obj.get("h"), "LP h")
     if not h > 0:
         raise CertificateFormatError("LP cell h must be > 0")
     duals = obj.get("duals")
@@ -127,7 +135,7 @@ def read_lp(obj, s: int, mc: bool):
             if isinstance(part, (str, bytes)) or not hasattr(part, "__len__") \
                     or len(part) != need:
                 raise CertificateFormatError(f"LP cell weights: {need} numbers expected")
-            vals = tuple(claim_number(x, "LP weight") for x in part)
+            vals = tuple(_num(x, "LP weight") for x in part)
             if any(x < 0 for x in vals):
                 raise CertificateFormatError("LP cell weights must be >= 0")
             ws.append(vals)
