@@ -45,6 +45,7 @@ from __future__ import annotations
 import hashlib
 import os
 import re
+import threading
 
 import numpy as np
 
@@ -151,17 +152,22 @@ def parse_fast(data: bytes, *, ds: bool, path: str | None = None):
         body = head[1][1]
     ncols = len(_split(data[body:data.find(b"\n", body) % (len(data) + 1)]
                        .decode("ascii", "replace"), sep))
+    regular = path is not None and os.path.isfile(path)
+    # the hashes in other threads (hashlib and pyarrow release the GIL): their wall time
+    # overlaps the scan and the parse on a machine with a free core
+    digests = _background(_digests, data) if regular else None
     got = _scan(data, body, sep)
     if got is None:
         return None
-    starts, digests, exponent, empty = got
+    starts, exponent, empty = got
     n = starts.shape[0]
+    psha = _background(_points_sha256, data, body, n, ncols, sep, empty)
     values = _floats(data, body, n, ncols, sep)
+    psha = psha()
     if values is None:
         return None
-    psha = _points_sha256(data, body, n, ncols, sep, empty)
-    if path is not None and os.path.isfile(path):
-        rows = DecimalRows(starts, ncols, sep.encode(), path=path, digests=digests,
+    if regular:
+        rows = DecimalRows(starts, ncols, sep.encode(), path=path, digests=digests(),
                            size=len(data), points_sha256=psha, exponent=exponent)
     else:
         rows = DecimalRows(starts, ncols, sep.encode(), data=data, points_sha256=psha,
@@ -174,11 +180,9 @@ def parse_fast(data: bytes, *, ds: bool, path: str | None = None):
 
 
 def _scan(data: bytes, body: int, sep: str):
-    """One pass over the bytes: block digests, the allowed bytes, line starts, the line
-    lengths and the finest decimal place; None when the body needs ``_parse_text``."""
+    """One pass over the bytes: the allowed bytes, line starts, the line lengths and the
+    finest decimal place; None when the body needs ``_parse_text``."""
     arr = np.frombuffer(data, dtype=np.uint8)
-    view, sha = memoryview(data), hashlib.sha256
-    digests = b"".join([sha(view[k:k + BLOCK]).digest() for k in range(0, len(data), BLOCK)])
     starts = []
     # 4 bytes an offset when they fit (a 1e6-row file: 4 MB less than int64)
     offset = np.int32 if len(data) < 2**31 else np.int64
@@ -219,7 +223,35 @@ def _scan(data: bytes, body: int, sep: str):
     starts = np.concatenate(starts) if starts else np.zeros(0, dtype=offset)
     if starts.shape[0] == 0:
         return None
-    return starts, digests, -max_frac, empty
+    return starts, -max_frac, empty
+
+
+def _digests(data: bytes) -> bytes:
+    """The SHA-256 of every ``BLOCK``-byte block of ``data``, one after the other."""
+    view, sha = memoryview(data), hashlib.sha256
+    return b"".join([sha(view[k:k + BLOCK]).digest() for k in range(0, len(data), BLOCK)])
+
+
+def _background(fn, *args):
+    """Run ``fn(*args)`` in a thread; the returned function joins it and gives the result
+    (or raises its exception)."""
+    box = {}
+
+    def work():
+        try:
+            box["value"] = fn(*args)
+        except BaseException as exc:  # pragma: no cover - re-raised in the caller
+            box["error"] = exc
+
+    t = threading.Thread(target=work, name="tolerance-read", daemon=True)
+    t.start()
+
+    def join():
+        t.join()
+        if "error" in box:  # pragma: no cover
+            raise box["error"]
+        return box["value"]
+    return join
 
 
 def _max_fraction_digits(a, sep: int, blanks: bool) -> int:

@@ -254,7 +254,10 @@ def read_points(source, *, dim: int | None = None) -> LoadedPoints:
     if dim not in (None, 2, 3):
         raise InvalidInputError(f"dim must be None, 2 or 3; got {dim!r}")
     name, data, suffix = _read_bytes(source)
-    sha = hashlib.sha256(data).hexdigest()
+    if len(data) >= _fast.MIN_BYTES:  # hashed in another thread while it is parsed
+        sha = _fast._background(lambda: hashlib.sha256(data).hexdigest())
+    else:
+        sha = hashlib.sha256(data).hexdigest
     try:
         if suffix == ".npy" or data.startswith(_NPY_MAGIC):
             fmt, values, text, notes = "npy", *_parse_npy(data)
@@ -270,7 +273,7 @@ def read_points(source, *, dim: int | None = None) -> LoadedPoints:
     except _Fail as exc:
         where = f"{name}: line {exc.line}: " if exc.line is not None else f"{name}: "
         raise InvalidInputError(where + str(exc), row=exc.row) from None
-    return LoadedPoints(values, text, name, format=fmt, input_sha256=sha,
+    return LoadedPoints(values, text, name, format=fmt, input_sha256=sha(),
                         notes=tuple(notes) + tuple(more), projection=projection,
                         dropped_column=dropped)
 
