@@ -253,3 +253,20 @@ def test_large_decimal_mic_with_repeated_rows():
     assert res.certified, res.verification.reason
     want = reference.maximum_inscribed_circle(v[np.unique(v, axis=0, return_index=True)[1]])
     assert res.radius == pytest.approx(want.radius, rel=1e-12)
+
+
+def test_large_mz_line_and_plane_agree_with_numpy(monkeypatch):
+    import reference
+    rng = np.random.default_rng(10)
+    t = rng.uniform(0.0, 100.0, N)
+    p = np.c_[t, 0.2 * t + 1e-3 * rng.standard_normal(N)] + 1000.0
+    uv = rng.uniform(-50.0, 50.0, (N, 2))
+    q = np.c_[uv, 0.1 * uv[:, 0] - 0.2 * uv[:, 1] + 1e-3 * rng.standard_normal(N)] + 500.0
+    fs = ((reference.minimum_zone_line, p), (reference.minimum_zone_plane, q),
+          (lambda z: reference.minimum_zone_line(z, direction="y"), p))
+    got = [f(z) for f, z in fs]
+    _numpy_path(monkeypatch)
+    for g, (f, z) in zip(got, fs):
+        assert g.certified, g.verification.reason
+        w = f(z)
+        assert (g.form_error, sorted(g.contacts)) == (w.form_error, sorted(w.contacts))

@@ -403,3 +403,35 @@ def shifted_moments(v):
     s2[2, 0] = s2[0, 2]
     s2[2, 1] = s2[1, 2]
     return v[0].copy(), s1[:d].copy(), s2[:d, :d].copy()
+
+
+@_strict
+def heights_scan(v, nf, t_lo, t_hi):
+    """One pass for the flat exchange: the heights ``h = x . nf`` (a float dot product of
+    2 or 3 terms, within :func:`reference.verifier.flat_geometry.dot_error` of the exact
+    value), the rows of the largest and smallest height, and the rows with ``h > t_hi`` /
+    ``h < t_lo``."""
+    n, d = v.shape
+    h = np.empty(n)
+    up = np.empty(n, np.intp)
+    dn = np.empty(n, np.intp)
+    ku = kd = 0
+    imax = imin = 0
+    n0, n1 = nf[0], nf[1]
+    n2 = nf[2] if d == 3 else 0.0
+    for i in range(n):
+        t = v[i, 0] * n0 + v[i, 1] * n1
+        if d == 3:
+            t += v[i, 2] * n2
+        h[i] = t
+        if t > h[imax]:
+            imax = i
+        if t < h[imin]:
+            imin = i
+        if t > t_hi:
+            up[ku] = i
+            ku += 1
+        elif t < t_lo:
+            dn[kd] = i
+            kd += 1
+    return h, imax, imin, up[:ku].copy(), dn[:kd].copy()

@@ -48,13 +48,23 @@ def sample_normal_extremes(ps: PointSet, sample: int = 4096) -> list[int]:
         _, _, vt = np.linalg.svd(w, full_matrices=False)
     except np.linalg.LinAlgError:
         return []
+    from reference.solvers.passes import _kernels
+    kern = _kernels(ps.n)
+    if kern is not None:
+        _, imax, imin, _, _ = kern.heights_scan(v, np.ascontiguousarray(vt[-1]), -np.inf, np.inf)
+        return [int(imin), int(imax)]
     d = v @ vt[-1]
     return [int(np.argmin(d)), int(np.argmax(d))]
 
 
 def centroid_float(ps: PointSet) -> np.ndarray:
-    """Float mean of the points (one BLAS pass)."""
+    """Float mean of the points (one BLAS pass; compiled block sums for large data)."""
     v = ps.values
+    from reference.solvers.passes import _kernels
+    kern = _kernels(ps.n)
+    if kern is not None:
+        x0, s1, _ = kern.shifted_moments(v)
+        return x0 + s1 / v.shape[0]
     return (np.ones(v.shape[0]) @ v) / v.shape[0]
 
 
@@ -202,6 +212,8 @@ def exchange(ps: PointSet, init, *, axis: int | None = None, max_iter: int = 500
 
     dim = ps.dim
     hull_added = False
+    from reference.solvers.passes import _kernels
+    kern = _kernels(ps.n)
     for it in range(1, max_iter + 1):
         if not hull_added and (it > 30 or len(sub) > 200) and ps.n > len(sub):
             # slow convergence (points on a circle, say): add the float hull's vertices of
@@ -228,6 +240,7 @@ def exchange(ps: PointSet, init, *, axis: int | None = None, max_iter: int = 500
         lo_f, hi_f = float(lo * s_), float(hi * s_)
         t_hi = hi_f + 1.01 * (E + 2 * U * abs(hi_f))
         t_lo = lo_f - 1.01 * (E + 2 * U * abs(lo_f))
+        t_hi_f, t_lo_f = float(t_hi), float(t_lo)
         new = []
         if pool is not None:
             vp = v_all[pool] @ nf
@@ -235,10 +248,15 @@ def exchange(ps: PointSet, init, *, axis: int | None = None, max_iter: int = 500
             new = [int(pool[j]) for j in top(up, vp[up], -1) + top(dn, vp[dn], 1)]
             new = [i for i in new if i not in seen]
         if not new:
-            v = v_all @ nf
-            imax, imin = int(np.argmax(v)), int(np.argmin(v))
+            if kern is not None:  # the heights, extremes and violators in one pass
+                v, imax, imin, up, dn = kern.heights_scan(v_all, nf, t_lo_f, t_hi_f)
+            else:
+                v = v_all @ nf
+                imax, imin = int(np.argmax(v)), int(np.argmin(v))
+                up = dn = None
             if v[imax] > t_hi or v[imin] < t_lo:
-                up, dn = np.flatnonzero(v > t_hi), np.flatnonzero(v < t_lo)
+                if up is None:
+                    up, dn = np.flatnonzero(v > t_hi), np.flatnonzero(v < t_lo)
                 if use_pool:  # the pool keeps the most violating points of each side
                     extra = [] if pool is None else [pool]
                     for idx, sign in ((up, -1), (dn, 1)):
