@@ -197,32 +197,21 @@ def _wedge(ph, tbl, a):
     return k if k >= 0 else m - 1
 
 
-@numba.njit(inline="always", **_FLAGS)
-def _left(ax, ay, bx, by, px, py, e, u):
-    """Does the float filter prove ``(b - a) x (p - a) > 0``?"""
-    det, bound = _det_bound(ax, ay, bx, by, px, py, e, u)
-    return det > bound
-
-
-@numba.njit(inline="always", **_FLAGS)
-def _in_fan_triangle(hx, hy, k, ox, oy, px, py, e, u):
-    """Is ``p`` proved (float filter) strictly inside the triangle ``(o, h_k, h_k+1)``?"""
-    m = hx.shape[0]
-    k1 = k + 1 if k + 1 < m else 0  # (k in [0, m): no integer division)
-    return (_left(ox, oy, hx[k], hy[k], px, py, e, u)
-            & _left(hx[k], hy[k], hx[k1], hy[k1], px, py, e, u)
-            & _left(hx[k1], hy[k1], ox, oy, px, py, e, u))
-
-
 @_jit
-def fan_rest(v, hx, hy, hid, ph, tbl, ox, oy, e, u):
+def fan_rest(v, hx, hy, hid, ph, tbl, ox, oy, rx, ry, ex, ey, b1, b2, b3):
     """One pass of :func:`reference.verifier.circle_mic.hull_outside`: the rows NOT proved
     (float filter) to lie strictly inside the triangle ``(o, h_k, h_k+1)`` of the fan
     about ``o`` whose wedge holds their pseudo-angle, with that ``k``; a row that is one
-    of the two vertices (index in ``hid``) is in the hull.  ``ph``: pseudo-angles of the
-    vertices about ``o`` (non-decreasing); ``tbl``: for each of ``len(tbl)`` equal slices
-    of ``[0, 4)`` the last vertex at or below the slice's start (-1 if none).  The wedge
-    is a heuristic; the triangle test is the proof."""
+    of the two vertices (index in ``hid``) is in the hull.
+
+    The three orientations are ``(h_k - o) x (p - o)``, ``(h_k+1 - h_k) x (p - h_k)`` and
+    ``(o - h_k+1) x (p - h_k+1)``, with the float differences ``rx, ry = h - o`` and
+    ``ex, ey = h_k+1 - h_k`` computed once; each is proved positive when it exceeds the
+    per-wedge bound ``b1[k]``, ``b2[k]``, ``b3[k+1]`` (the filter of ``orient_signs`` with
+    ``|q|_1`` replaced by its maximum over the data, see ``circle_mic._fan_bounds``).
+    ``ph``: pseudo-angles of the vertices about ``o`` (non-decreasing); ``tbl``: for each
+    of ``len(tbl)`` equal slices of ``[0, 4)`` the last vertex at or below the slice's
+    start (-1 if none).  The wedge is a heuristic; the triangle test is the proof."""
     n = v.shape[0]
     m = hx.shape[0]
     rest = np.empty(n, np.intp)
@@ -231,10 +220,18 @@ def fan_rest(v, hx, hy, hid, ph, tbl, ox, oy, e, u):
     for i in range(n):
         px = v[i, 0]
         py = v[i, 1]
-        k = _wedge(ph, tbl, _pseudo(px - ox, py - oy))
-        if _in_fan_triangle(hx, hy, k, ox, oy, px, py, e, u):
+        qx = px - ox
+        qy = py - oy
+        k = _wedge(ph, tbl, _pseudo(qx, qy))
+        k1 = k + 1 if k + 1 < m else 0
+        sx = px - hx[k]
+        sy = py - hy[k]
+        tx = px - hx[k1]
+        ty = py - hy[k1]
+        if ((rx[k] * qy - ry[k] * qx > b1[k]) & (ex[k] * sy - ey[k] * sx > b2[k])
+                & ((-rx[k1]) * ty - (-ry[k1]) * tx > b3[k1])):
             continue
-        if hid[k] == i or hid[k + 1 if k + 1 < m else 0] == i:
+        if hid[k] == i or hid[k1] == i:
             continue
         rest[r] = i
         wk[r] = k

@@ -142,7 +142,7 @@ def fan_rest(ps: PointSet, fan):
     hx, hy = v[rot, 0], v[rot, 1]
     kern = kernels(ps.n)
     if kern is not None:
-        return kern.fan_rest(v, hx, hy, rot, ph, tbl, o[0], o[1], e, U)
+        return kern.fan_rest(v, hx, hy, rot, ph, tbl, o[0], o[1], *_fan_bounds(ps, fan))
     m = len(rot)
     n = ps.n
     a = _pseudo_angle(v[:, 0] - o[0], v[:, 1] - o[1])
@@ -158,6 +158,36 @@ def fan_rest(ps: PointSet, fan):
           & (_orient_filter(hx[k1], hy[k1], ox, oy, x, y, e) > 0))
     rest = np.flatnonzero(~(ok | vertex))
     return rest, k[rest]
+
+
+def _fan_bounds(ps: PointSet, fan):
+    """Float differences and per-wedge error bounds of the compiled fan test.
+
+    For ``a``, ``b``, ``p`` within ``e`` of their exact values (``o`` is exact), the bound
+    of :func:`orient_signs` on ``(b - a) x (p - a)`` is at most
+    ``1.01 (6u(1 + u) X Q + 2e(1 + 2u)(X + Q) + 8e^2)`` with ``X = |ex| + |ey|`` and
+    ``Q = |qx| + |qy|`` (each ``max`` by the sum, ``|t1| + |t2| <= (1 + u) X Q``); ``Q`` is
+    bounded over every data point by the bounding box: ``|p - o|_1`` by the box's reach
+    from ``o``, ``|p - h|_1`` by its width plus height (times ``1 + 8u`` for the rounding
+    of the differences).  The factor 1.02 absorbs the rounding of this evaluation.
+    Returns ``(rx, ry, ex, ey, b1, b2, b3)``.
+    """
+    o, rot, _, _ = fan
+    v = ps.values
+    e = ps.representation_error()
+    hx, hy = v[rot, 0], v[rot, 1]
+    rx, ry = hx - o[0], hy - o[1]
+    ex, ey = np.roll(hx, -1) - hx, np.roll(hy, -1) - hy
+    xmin, xmax, ymin, ymax = ps.bbox()
+    q_o = (max(xmax - o[0], o[0] - xmin) + max(ymax - o[1], o[1] - ymin)) * (1 + 8 * U)
+    q_e = ((xmax - xmin) + (ymax - ymin)) * (1 + 8 * U)
+
+    def bound(X, Q):
+        return 1.02 * (6 * U * (1 + U) * X * Q + 2 * e * (1 + 2 * U) * (X + Q) + 8 * e * e) + TINY
+
+    xr = np.abs(rx) + np.abs(ry)
+    return (rx, ry, ex, ey, bound(xr, q_o), bound(np.abs(ex) + np.abs(ey), q_e),
+            bound(xr, q_e))
 
 
 def _orient_filter(ax, ay, bx, by, px, py, e):
