@@ -189,8 +189,10 @@ def least_squares_line(points) -> LineResult:
     Minimises ``sum_i d(p_i, L)^2`` over lines ``L`` (ISO 12780-1 3.3.1; ISO 10360-6
     Gaussian line): ``L`` passes through the centroid along the eigenvector of the largest
     eigenvalue of the scatter matrix of the centred points.  Computed in extended precision
-    (see :func:`reference.solvers.flat.total_least_squares`), so that the straightness of
-    micrometre form 1000 mm from the origin keeps about 14 significant digits.
+    (see :func:`reference.solvers.flat.total_least_squares`), or for large data in float64
+    with compensated passes (:func:`reference.solvers.flat.compensated_least_squares`), so
+    that the straightness of micrometre form 1000 mm from the origin keeps about 14
+    significant digits.
 
     Parameters
     ----------

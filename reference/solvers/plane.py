@@ -189,7 +189,8 @@ def least_squares_plane(points) -> PlaneResult:
     Minimises ``sum_i d(p_i, P)^2`` (ISO 12781-1 3.3.1; ISO 10360-6 Gaussian plane): the
     plane through the centroid normal to the eigenvector of the smallest eigenvalue of the
     scatter matrix of the centred points, computed in extended precision
-    (:func:`reference.solvers.flat.total_least_squares`).
+    (:func:`reference.solvers.flat.total_least_squares`), or for large data in float64 with
+    compensated passes (:func:`reference.solvers.flat.compensated_least_squares`).
 
     Parameters
     ----------
