@@ -182,11 +182,11 @@ def measure_drill_image(image, *, method: str = "geometric", scale: float | None
 
 
 #: half the length of edge each refined point is fitted to, pixels
-HALF_LENGTH = 4.0
+HALF_LENGTH = 2.5
 #: the same where the outline is nominal over that length (no chip, burr, corner or end)
 HALF_LENGTH_LONG = 6.0
 #: radius of the neighbourhood the refined outline's curvature is read from, pixels
-CURVATURE_RADIUS = 6.0
+CURVATURE_RADIUS = 5.0
 #: a local curvature closer than this to the nominal outline's is taken as the nominal, 1/px
 KAPPA_SNAP = 0.01
 #: radius over which the edge's grey levels are averaged, pixels

@@ -385,30 +385,45 @@ def _lip_corner_u(g: DrillGeometry, edge: int) -> float:
 
 def _notch_region(g: DrillGeometry, nt: Notch, x, y):
     """Where a notch is: between the nominal outline and its half-ellipse profile."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    out = np.zeros(x.shape, dtype=bool)
     if nt.where != "margin":
         edge = 1 if nt.where == "edge1" else 2
         ax, d, n = _lip_frame(g, edge)
+        u0 = _lip_corner_u(g, edge) + nt.at
         px, py = x - ax[0], y - ax[1]
-        u = px * d[0] + py * d[1]
+        u = px * d[0] + py * d[1] - u0
         v = px * n[0] + py * n[1] - g.offset          # > 0 in the flute
-        h = nt.profile((u - (_lip_corner_u(g, edge) + nt.at)) / (0.5 * nt.length))
-        if nt.kind == "chip":
-            return (v <= 0) & (v > -h)
-        return (v > 0) & (v < h)
+        near = (np.abs(u) < 0.5 * nt.length) & (np.abs(v) < nt.depth)
+        if not near.any():
+            return out
+        h = nt.profile(u[near] / (0.5 * nt.length))
+        vn = v[near]
+        out[near] = ((vn <= 0) & (vn > -h)) if nt.kind == "chip" else ((vn > 0) & (vn < h))
+        return out
     c = np.asarray(g.center, dtype=float)
     phi0 = math.radians(nt.at)
     R0 = float(ellipse_polar_radius(g.center, g.semi_axes, g.angle, phi0))
     hw = 0.5 * nt.length / R0
-    dphi = np.angle(np.exp(1j * (np.arctan2(y - c[1], x - c[0]) - phi0)))
-    rad = np.hypot(x - c[0], y - c[1])
-    out = np.zeros(np.shape(x), dtype=bool)
+    # a box about the notch first (cheap), then the polar test and the exact distances
+    mid = c + R0 * np.array([math.cos(phi0), math.sin(phi0)])
+    reach = 0.5 * nt.length + nt.depth + 0.05 * R0 + 2.0
+    box = (np.abs(x - mid[0]) < reach) & (np.abs(y - mid[1]) < reach)
+    if not box.any():
+        return out
+    xb, yb = x[box], y[box]
+    dphi = (np.arctan2(yb - c[1], xb - c[0]) - phi0 + math.pi) % (2 * math.pi) - math.pi
+    rad = np.hypot(xb - c[0], yb - c[1])
     near = (np.abs(dphi) < hw) & (np.abs(rad - R0) < nt.depth + 0.05 * R0 + 2.0)
     if not near.any():
         return out
-    pts = np.column_stack([np.asarray(x)[near], np.asarray(y)[near]])
+    pts = np.column_stack([xb[near], yb[near]])
     e = ellipse_distance(pts, g.center, g.semi_axes, g.angle)      # outside > 0
     h = nt.profile(dphi[near] / hw)
-    out[near] = ((e <= 0) & (e > -h)) if nt.kind == "chip" else ((e > 0) & (e < h))
+    inner = np.zeros(len(xb), dtype=bool)
+    inner[near] = ((e <= 0) & (e > -h)) if nt.kind == "chip" else ((e > 0) & (e < h))
+    out[box] = inner
     return out
 
 
