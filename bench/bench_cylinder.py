@@ -1,5 +1,8 @@
 """Cylinder brackets: time against one numpy pass over the data (the baseline of every
-bench/ script, measured in the same run), and the bracket gap against the cell budget.
+bench/ script, measured in the same run), and the bracket gap against the cell budget
+(how the gap shrinks with time: the budget is the knob; LP cells close it near the optimum,
+docs/cylinders.md).  Wall and CPU time of this process are both printed (the machine may be
+shared).
 
 Run: python bench/bench_cylinder.py [n ...]   (default 1000 100000)
 """
@@ -32,13 +35,16 @@ def main(ns):
     for n in ns:
         P = cylinder(n)
         base = max(one_pass(P), 1e-6)
-        for cells in (100, 400, 1600):
-            t = time.perf_counter()
-            r = reference.minimum_zone_cylinder(P, max_cells=cells, time_budget=120)
-            dt = time.perf_counter() - t
+        for method, cells in (("MZ", 100), ("MZ", 200), ("MZ", 400), ("MC", 400)):
+            func = (reference.minimum_zone_cylinder if method == "MZ"
+                    else reference.minimum_circumscribed_cylinder)
+            t, c = time.perf_counter(), time.process_time()
+            r = func(P, max_cells=cells)
+            dt, dc = time.perf_counter() - t, time.process_time() - c
             lo, hi = r.bounds
-            print(f"n={n:>8} cells={cells:>5} time={dt:8.2f}s ratio={dt / base:10.0f}x "
-                  f"bracket=[{lo:.6e}, {hi:.6e}] rel.gap={(hi - lo) / hi:.2e} "
+            print(f"{method} n={n:>8} cells={cells:>5} time={dt:8.2f}s cpu={dc:8.2f}s "
+                  f"ratio={dt / base:10.0f}x bracket=[{lo:.6e}, {hi:.6e}] "
+                  f"gap/slack={(hi - lo) / r.verification.slack:.3g} "
                   f"verdict={r.verdict.value}")
 
 

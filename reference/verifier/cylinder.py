@@ -41,6 +41,11 @@ at infinity), and twice the rounding is subtracted too.  ``S`` is a subset of th
 (monotonicity) the cell's bound holds for all the points; the least bound over the cells is
 a lower bound on the optimum over every direction.
 
+*LP cells.*  A cell with an eighth entry (an LP part) is bounded instead by the second-order
+bound of :mod:`reference.verifier.cylinder_lp` (tilt and offset as variables of a linear
+model with a quadratic remainder, its minimum bounded by the certificate's weights, checked
+exactly; convexity beyond the box of offsets and a far-offset exclusion).
+
 Certified iff ``upper - lower <= slack`` with the circle verifiers' data-relative slack
 ``1e-12 min(value, D) + 64 u D`` (``D`` the data's diameter); else ``undecided`` with both
 bounds.  Limits (:data:`MAX_CELLS`, :data:`MAX_CELL_SUBSET`, :data:`MAX_LEVEL`,
