@@ -1,4 +1,5 @@
-"""``tolerance drill``: micro-drill centre, diameter and rounded corners (seeds 000, 001).
+"""``tolerance drill``: micro-drill centre, diameter, rounded corners and defects (seeds 000,
+001): eccentricity, main-lip straightness, chips and burrs, with ISO 14253-1 decisions.
 
 From an image (``--image``) or from point files (``--margin`` and two ``--edge``); or
 render a synthetic drill tip with known truth (``--synthesize OUT.png --truth OUT.json``).
@@ -17,9 +18,10 @@ import numpy as np
 
 from reference import InvalidInputError, ToleranceError
 
-from ._args import finite_float, nonnegative_float, positive_float, seed_int
+from ._args import decimal_text, finite_float, nonnegative_float, positive_float, seed_int
 from ..io import Outputs, read_points
 from ..report import fixed_point, json_safe
+from ..report._decision import NONCONFORMANCE_PROVED, check_limits
 
 __all__ = ["register", "format_drill_report"]
 
@@ -31,8 +33,19 @@ the diameter (2a, the major axis of the margin ellipse) and both rounded corners
 radial deviation of the contour from the ellipse next to the cutting edge), in px and, with
 --scale (um per pixel; the seeds' system: 0.4569), in um and mm.
 
+Defects (seed 000: "eccentric, rounded corner, main lips' straightness errors (that is
+chips)", each to stay under 0.5 um): the eccentricity (the margin centre's offset from the
+cutting edges' line of symmetry, |d_C - d_A| / 2 from the edges' perpendicular distances),
+the certified minimum-zone straightness of each cutting edge, and the chips and burrs
+(where the outline leaves the fitted margin ellipse or edge line by more than
+--chip-threshold px: position, length, depth, area).  Each gets an ISO 14253-1 decision
+against --tolerance T (um, default 0.5) with --uncertainty U: conformance proved if
+v <= T - U, nonconformance proved if v > T + U, otherwise not proved either way; without
+--scale no value in um exists and nothing is proved.
+
 exit codes: 0 measured (or rendered); 2 usage error; 3 invalid input (unreadable file,
-too few points, an image that is not a drill tip).
+too few points, an image that is not a drill tip); 5 out of tolerance: with --tolerance
+given, the overall decision is nonconformance proved.
 """
 
 
@@ -54,6 +67,15 @@ def register(subparsers) -> None:
                    help="micrometres per pixel (e.g. 0.4569)")
     p.add_argument("--corners", choices=("seed000", "seed001"), default="seed000",
                    help="definition reported as the corner value (both are computed)")
+    p.add_argument("--tolerance", type=decimal_text, metavar="T",
+                   help="upper limit of every defect, um (default 0.5, seed 000); given, "
+                        "exit 5 when nonconformance is proved")
+    p.add_argument("--uncertainty", type=decimal_text, metavar="U",
+                   help="expanded measurement uncertainty U (k = 2), um, 0 <= U < T "
+                        "(default: not given, U = 0)")
+    p.add_argument("--chip-threshold", type=positive_float, default=0.3, metavar="PX",
+                   help="smallest departure from the margin ellipse or an edge line "
+                        "reported as a chip or burr, px (default 0.3)")
     p.add_argument("--json", action="store_true", help="print JSON (tolerance.drill/1)")
     p.add_argument("--plot", metavar="OUT.png",
                    help="write an overlay picture (.bmp, .jpeg, .jpg, .png, .tif, .tiff)")
@@ -77,6 +99,16 @@ def register(subparsers) -> None:
     syn.add_argument("--chisel", type=finite_float, default=30.0)
     syn.add_argument("--corner-radii", type=finite_float, nargs=2, metavar=("RA", "RC"),
                      default=(8.0, 9.0))
+    syn.add_argument("--eccentricity", type=finite_float, nargs=2, metavar=("DU", "DV"),
+                     default=(0.0, 0.0),
+                     help="margin centre minus drill axis, along and across the edges, px")
+    syn.add_argument("--chisel-2", type=finite_float, metavar="C2",
+                     help="--chisel of edge 2 (unequal lips; default --chisel)")
+    syn.add_argument("--notch", nargs=5, action="append", default=[],
+                     metavar=("WHERE", "AT", "LENGTH", "DEPTH", "KIND"),
+                     help="a chip or burr: WHERE edge1, edge2 or margin; AT px from the "
+                          "edge's corner (margin: polar angle, degrees); LENGTH, DEPTH px; "
+                          "KIND chip or burr (repeatable)")
     syn.add_argument("--blur", type=nonnegative_float, default=1.0,
                      help="Gaussian PSF sigma, px (at most 20)")
     syn.add_argument("--noise", type=nonnegative_float, default=2.0,
@@ -90,7 +122,9 @@ def register(subparsers) -> None:
 _GEOMETRY_OPTIONS = {"width": "--size", "width x height": "--size", "center": "--center",
                      "semi_axes": "--semi-axes", "angle": "--angle", "edge_angle": "--edge-angle",
                      "offset": "--offset", "chisel": "--chisel", "corner_radii": "--corner-radii",
-                     "blur": "--blur", "noise": "--noise", "light": "--light"}
+                     "blur": "--blur", "noise": "--noise", "light": "--light",
+                     "eccentricity": "--eccentricity", "chisel_2": "--chisel-2",
+                     "notches": "--notch"}
 
 
 def format_drill_report(d: dict) -> str:
@@ -114,7 +148,54 @@ def format_drill_report(d: dict) -> str:
         lines.append(f"  corner {k}    at ({f(c['point'][0])}, {f(c['point'][1])}): "
                      f"{f(s0['px'])} px{u0} (seed 000), {f(s1['px'])} px{u1} (seed 001), "
                      f"{f(s1['circle_px'])} px (seed 001, circle D/2)")
+    dd = d.get("defects")
+    if dd is not None:
+        lines += _format_defects(dd, f, sc)
     return "\n".join(lines)
+
+
+def _format_defects(dd: dict, f, sc) -> list:
+    """Text lines of the ``defects`` entry: the values, the departures, the decisions."""
+    um = lambda v: f" = {f(v)} um" if sc and v is not None else ""
+    e = dd["eccentricity"]
+    out = ["defects (threshold of a chip or burr "
+           f"{f(dd['threshold_px'])} px)",
+           f"  eccentricity      {f(e['px'])} px{um(e['um'])} (margin centre off the edges' "
+           f"line of symmetry; edges at {f(e['edge_distances_px'][0])} and "
+           f"{f(e['edge_distances_px'][1])} px)"]
+    for s in dd["straightness"]:
+        b = s["bounds_px"]
+        br = f", proved [{f(b[0])}, {f(b[1])}] px" if b else ""
+        out.append(f"  straightness {s['edge']}    {f(s['px'])} px{um(s['um'])} (minimum zone, "
+                   f"{s['n_points']} points, {s['verdict']}{br})")
+    if not dd["departures"]:
+        out.append("  chips and burrs   none above the threshold")
+    for k, p in enumerate(dd["departures"], 1):
+        at = f"{f(p['at'])} deg" if p["where"] == "margin" else f"{f(p['at'])} px from the corner"
+        out.append(f"  {p['kind']} {k:<3}        {p['where']} at ({f(p['point'][0])}, "
+                   f"{f(p['point'][1])}) ({at}): depth {f(p['depth_px'])} px"
+                   f"{um(p['depth_um'])}, length {f(p['length_px'])} px, area "
+                   f"{f(p['area_px2'])} px^2")
+    unc = "not given (U = 0)" if dd["uncertainty_um"] is None else f"{dd['uncertainty_um']:g} um"
+    out.append(f"decision (ISO 14253-1, T = {dd['tolerance_um']:g} um, U {unc})")
+    for x in dd["decisions"]:
+        v = f" = {f(x['value_um'])} um" if x["value_um"] is not None else ""
+        out.append(f"  {x['defect']:<17} {f(x['value_px'])} px{v}: {x['result']} ({x['reason']})")
+    out.append(f"  overall           {dd['overall']}")
+    return out
+
+
+def _notch(parser, fields):
+    """A :class:`tolerance.drill.Notch` from the five words of ``--notch``."""
+    from ..drill import Notch
+    where, at, length, depth, kind = fields
+    nums = []
+    for name, text in (("AT", at), ("LENGTH", length), ("DEPTH", depth)):
+        try:
+            nums.append(finite_float(text))
+        except argparse.ArgumentTypeError as exc:
+            parser.error(f"--notch {name}: {exc}")
+    return Notch(where, *nums, kind)
 
 
 def _synthesize(args, outputs) -> int:
@@ -136,13 +217,15 @@ def _synthesize(args, outputs) -> int:
                       semi_axes=tuple(args.semi_axes), angle=math.radians(args.angle),
                       edge_angle=math.radians(args.edge_angle), offset=args.offset,
                       chisel=args.chisel, corner_radii=tuple(args.corner_radii),
-                      blur=args.blur, noise=args.noise, light=args.light, seed=args.seed)
+                      blur=args.blur, noise=args.noise, light=args.light, seed=args.seed,
+                      eccentricity=tuple(args.eccentricity), chisel_2=args.chisel_2,
+                      notches=tuple(_notch(parser, n) for n in args.notch))
     try:
         r = render_drill(g)  # validates g first
     except InvalidInputError as exc:  # the options do not make a drill tip
         msg = str(exc)
         for field in sorted(_GEOMETRY_OPTIONS, key=len, reverse=True):
-            if msg.startswith(field + " "):
+            if msg.startswith((field + " ", field + ":", field + "[")):
                 msg = f"{_GEOMETRY_OPTIONS[field]}: {msg}"
                 break
         else:
@@ -187,6 +270,14 @@ def _run(args) -> int:
         parser.error("points input needs --margin FILE and --edge FILE twice")
     if args.image is not None and args.contour is not None:
         parser.error("--contour is for points input (--margin, --edge); an image gives its own")
+    if args.uncertainty is not None and args.tolerance is None:
+        parser.error("--uncertainty needs --tolerance T (the defects' limit, um)")
+    limits = {"tolerance": args.tolerance if args.tolerance is not None else "0.5",
+              "uncertainty": args.uncertainty, "chip_threshold": args.chip_threshold}
+    try:
+        check_limits(limits["tolerance"], limits["uncertainty"])
+    except ValueError as exc:
+        parser.error(f"--tolerance/--uncertainty: {exc}")
     fmt = outputs.add("--plot", args.plot, formats=OVERLAY_FORMATS) \
         if args.plot is not None else None
     rng = np.random.default_rng(args.seed)
@@ -194,7 +285,8 @@ def _run(args) -> int:
         img = read_image(args.image)
         try:
             res = measure_drill_image(img, method=args.method, scale=args.scale,
-                                      seed=args.seed, corner_definition=args.corners, rng=rng)
+                                      seed=args.seed, corner_definition=args.corners, rng=rng,
+                                      **limits)
         except ToleranceError as exc:
             raise _named(exc, {"image": args.image}) from None
         doc = res.to_dict()
@@ -211,7 +303,7 @@ def _run(args) -> int:
                  "contour": args.contour}
         try:
             res = measure_drill(mp, eps, contour=cp, method=args.method, scale=args.scale,
-                                corner_definition=args.corners, rng=rng)
+                                corner_definition=args.corners, rng=rng, **limits)
         except ToleranceError as exc:
             raise _named(exc, names) from None
         doc = res.to_dict()
@@ -233,4 +325,8 @@ def _run(args) -> int:
         print(json.dumps(json_safe(doc), indent=2))
     else:
         print(format_drill_report(doc))
+    found = doc.get("defects")
+    if args.tolerance is not None and found is not None and \
+            found["overall"] == NONCONFORMANCE_PROVED:
+        return 5
     return 0

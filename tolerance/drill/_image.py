@@ -304,7 +304,10 @@ def overlay(image, result: DrillImageMeasurement | DrillMeasurement, path, *, po
             zoom: int = 6, inset: int = 24, format: str | None = None):
     """Write an overlay picture: the image, edge points (margin green, cutting edges blue,
     others grey), the fitted ellipse (yellow), the edge lines (cyan), A and C (red) with the
-    seed-000 corner distance (magenta), and zoomed insets of both corners beside it.
+    seed-000 corner distance (magenta), and zoomed insets of both corners beside it; with
+    the defects evaluated, the edges' line of symmetry (white) and the eccentricity vector
+    (magenta), each chip (red) and burr (orange) outlined and numbered, and a list of the
+    defects under the insets.
 
     Parameters
     ----------
@@ -391,12 +394,32 @@ def overlay(image, result: DrillImageMeasurement | DrillMeasurement, path, *, po
         cx, cy = tr(*m.center)
         dr.line([cx - 6, cy, cx + 6, cy], fill=(255, 0, 0))
         dr.line([cx, cy - 6, cx, cy + 6], fill=(255, 0, 0))
+        found = m.defects
+        if found is not None:
+            # the edges' line of symmetry (white) and the eccentricity vector to the centre
+            ec = found.eccentricity
+            ctr = np.array(ec.center)
+            foot = ctr - np.array(ec.vector)
+            d = np.array(m.edges[0].direction)
+            reach = max(m.semi_axes)
+            dr.line([tr(*(foot - reach * d)), tr(*(foot + reach * d))], fill=(255, 255, 255))
+            dr.line([tr(*foot), tr(*ctr)], fill=(255, 0, 255), width=2)
+            for k, dep in enumerate(found.departures, 1):
+                colour = (255, 40, 40) if dep.kind == "chip" else (255, 160, 0)
+                ring = [tr(x, y) for x, y in dep.polygon]
+                if len(ring) >= 3:
+                    dr.polygon(ring, outline=colour, fill=None)
+                X, Y = tr(*dep.point)
+                s = 3 * max(1, f // 2)
+                dr.ellipse([X - s, Y - s, X + s, Y + s], outline=colour, width=2)
+                dr.text((X + s + 2, Y + 2), f"{k}", fill=colour)
         return im
 
     main = draw_all(base.copy(), 1, (0.0, 0.0))
     W, H = main.size
     side = inset * 2 * zoom
-    big = Image.new("RGB", (W + side + 8, max(H, 2 * side + 12)), (0, 0, 0))
+    n_rows = 0 if m.defects is None else 4 + len(m.defects.departures)
+    big = Image.new("RGB", (W + side + 8, max(H, 2 * side + 20 + 12 * n_rows)), (0, 0, 0))
     big.paste(main, (0, 0))
     for k, (key, cor) in enumerate(m.corners.items()):
         x0 = int(round(cor.point[0])) - inset
@@ -408,6 +431,20 @@ def overlay(image, result: DrillImageMeasurement | DrillMeasurement, path, *, po
         ImageDraw.Draw(crop).rectangle([0, 0, side - 1, side - 1], outline=(255, 255, 255))
         big.paste(crop, (W + 4, 4 + k * (side + 4)))
     dr = ImageDraw.Draw(big)
+    if m.defects is not None:   # one line per defect, under the corner insets
+        y = 2 * side + 16
+        dd = m.defects
+        rows = [f"eccentricity {dd.eccentricity.value:.3f} px"]
+        rows += [f"straightness {s.edge} {s.straightness:.3f} px ({s.verdict})"
+                 for s in dd.straightness]
+        rows += [f"{k} {d.kind} {d.where}: depth {d.depth:.3f} px, length {d.length:.1f} px"
+                 for k, d in enumerate(dd.departures, 1)]
+        rows.append(f"overall: {dd.overall}")
+        for row in rows:
+            if y + 12 > big.size[1]:
+                break
+            dr.text((W + 6, y), row, fill=(255, 255, 255))
+            y += 12
     txt = f"{m.method}: centre ({m.center[0]:.3f}, {m.center[1]:.3f})  D = {m.diameter_px:.3f} px"
     if m.scale:
         txt += f" = {m.diameter_mm:.4f} mm"
