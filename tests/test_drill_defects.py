@@ -322,13 +322,13 @@ def test_truth_straightness_of_a_chip_and_a_burr_on_one_edge():
     (dict(notches=(Notch("edge3", 40.0, 20.0, 1.0),)), "where must be one of"),
     (dict(notches=(Notch("edge1", 40.0, 20.0, 1.0, "dent"),)), "kind must be one of"),
     (dict(notches=(Notch("edge1", 400.0, 20.0, 1.0),)), "straight part of edge 1"),
-    (dict(notches=(Notch("margin", 140.0, 20.0, 1.0),)), None),
+    (dict(notches=(Notch("margin", 190.0, 20.0, 1.0),)), None),
     (dict(eccentricity=(0.0, 100.0)), "eccentricity"),
     (dict(notches=(Notch("edge1", 40.0, 20.0, float("nan")),)), "finite"),
 ])
 def test_renderer_refuses_defects_that_are_not_on_the_drill(kw, match):
     g = DrillGeometry(**kw)
-    if match is None:   # a margin notch in a flute (edge angle 50: the normal, 140 degrees)
+    if match is None:   # a margin notch in a flute (the default drill: 170-210 degrees)
         with pytest.raises(InvalidInputError, match="visible margin"):
             g.validate()
         return
