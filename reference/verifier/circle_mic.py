@@ -94,13 +94,16 @@ def _pseudo_angle(dx, dy):
 
 
 def fan_of(ps: PointSet, h):
-    """``(o, rotated vertices, their pseudo-angles, slice table)`` for the fan about a
-    float point ``o`` proved (exactly) strictly left of every edge, the vertices winding
+    """``(o, rotated vertices, their pseudo-angles, slice table)`` for the fan of the
+    polygon ``h``, proved strictly convex (every turn exactly left), about a float point
+    ``o`` proved (exactly) strictly left of every edge, the vertices winding
     once around it (exactly one edge crosses the horizontal through ``o`` upward); or
     ``None``."""
     v = ps.values
     m = len(h)
     hv = v[h]
+    if m < 3 or not np.all(orient_signs(ps, h, np.roll(h, -1), p_idx=np.roll(h, -2)) > 0):
+        return None  # the fan tiles the polygon only if it is strictly convex
     for o in (hv[[0, m // 3, (2 * m) // 3]].mean(axis=0), hv.mean(axis=0)):
         o = (float(o[0]), float(o[1]))
         if not np.all(orient_signs(ps, h, np.roll(h, -1), p_xy=np.repeat([o], m, axis=0)) > 0):
