@@ -8,6 +8,7 @@ compared with our own earlier output.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 
@@ -31,6 +32,7 @@ STRAIGHTNESS_TOL = 0.05
 ECCENTRICITY_TOL = 0.05
 
 
+@functools.lru_cache(maxsize=None)
 def _case(k: int) -> DrillGeometry:
     """Drill ``k`` of the acceptance set: small images, noise <= 2 grey levels, blur <=
     1.5 px, eccentric margins, unequal lips, 0-3 chips or burrs of depth 0.5-2 px, each
