@@ -115,7 +115,25 @@ class Departure:
     n_points: int
 
     def to_dict(self, scale=None) -> dict:
-        """JSON form (lengths also in um with a scale)."""
+        """JSON form (lengths also in um with a scale).
+
+        Parameters
+        ----------
+        scale : float, optional
+            Micrometres per pixel.
+
+        Returns
+        -------
+        dict
+            ``kind``, ``where``, ``point``, ``at``, ``length_px``, ``depth_px``,
+            ``depth_um``, ``area_px2``, ``area_um2``, ``n_points``.
+
+        Examples
+        --------
+        >>> d = Departure("chip", "edge A", (1.0, 2.0), 10.0, 20.0, 1.5, 23.0, (), 40)
+        >>> d.to_dict(0.5)["depth_um"], d.to_dict()["area_um2"]
+        (0.75, None)
+        """
         um = (lambda v: None) if scale is None else (lambda v: v * scale)
         return {"kind": self.kind, "where": self.where, "point": list(self.point),
                 "at": self.at, "length_px": self.length, "depth_px": self.depth,
@@ -201,6 +219,15 @@ class DefectDecision:
     reason: str
 
     def to_dict(self) -> dict:
+        """JSON form: ``defect``, ``value_px``, ``value_um``, ``bracket_um``,
+        ``value_proved``, ``result``, ``reason``.
+
+        Examples
+        --------
+        >>> DefectDecision("chips", 0.0, None, None, None, False, NOT_PROVED,
+        ...                "no scale").to_dict()["bracket_um"] is None
+        True
+        """
         return {"defect": self.defect, "value_px": self.value_px, "value_um": self.value_um,
                 "bracket_um": None if self.lower_um is None else [self.lower_um, self.upper_um],
                 "value_proved": self.value_proved, "result": self.result,
@@ -232,6 +259,23 @@ class DrillDefects:
     references : dict
         The robust refits: ``margin`` (centre, semi-axes, angle) and ``edges`` (unit normal
         line coefficients, normal out of the face).
+
+    Examples
+    --------
+    A circle of radius 100, the edges ``y = +-50``, a burr 0.8 px high on edge C:
+
+    >>> import numpy as np
+    >>> t = np.radians(np.r_[np.linspace(-150, -30, 200), np.linspace(30, 150, 200)])
+    >>> margin = np.column_stack([100 * np.cos(t), 100 * np.sin(t)])
+    >>> x = np.linspace(-80, 80, 321)
+    >>> burr = np.where(np.abs(x) < 10, 0.8 * np.sqrt(np.clip(1 - (x / 10) ** 2, 0, 1)), 0)
+    >>> d = inspect_defects(margin, (np.column_stack([x, 50 + 0 * x]),
+    ...                              np.column_stack([x, -50 - burr])),
+    ...                     {"A": (-86.6, 50), "C": (86.6, -50)})
+    >>> len(d.chips), [(b.where, round(b.depth, 6)) for b in d.burrs]
+    (0, [('edge C', 0.8)])
+    >>> sorted(d.to_dict())[:4]
+    ['decision_rule', 'decisions', 'departures', 'eccentricity']
     """
 
     eccentricity: Eccentricity
@@ -248,16 +292,19 @@ class DrillDefects:
 
     @property
     def chips(self) -> tuple:
-        """The departures of kind ``chip``."""
+        """The departures of kind ``chip`` (example: the class docstring)."""
         return tuple(d for d in self.departures if d.kind == "chip")
 
     @property
     def burrs(self) -> tuple:
-        """The departures of kind ``burr``."""
+        """The departures of kind ``burr`` (example: the class docstring)."""
         return tuple(d for d in self.departures if d.kind == "burr")
 
     def to_dict(self) -> dict:
-        """The ``defects`` entry of the ``tolerance.drill/1`` document."""
+        """The ``defects`` entry of the ``tolerance.drill/1`` document (example: the class
+        docstring): ``eccentricity``, ``straightness``, ``departures``, ``threshold_px``,
+        ``sigma_px``, ``decisions``, ``overall``, ``tolerance_um``, ``uncertainty_um``,
+        ``decision_rule``, ``references``."""
         sc = self.scale
         e = self.eccentricity
         return {

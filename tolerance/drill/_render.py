@@ -106,11 +106,32 @@ class Notch:
 
     @property
     def area(self) -> float:
-        """``pi length depth / 4``, the area of the half ellipse (pixels squared)."""
+        """``pi length depth / 4``, the area of the half ellipse (pixels squared).
+
+        Examples
+        --------
+        >>> round(Notch("margin", at=90.0, length=4.0, depth=1.0).area, 12) == round(math.pi, 12)
+        True
+        """
         return math.pi * self.length * self.depth / 4.0
 
     def profile(self, x):
-        """Depth ``depth sqrt(1 - x^2)`` at the normalised coordinate ``x`` (0 outside)."""
+        """Depth ``depth sqrt(1 - x^2)`` at the normalised coordinate ``x`` (0 outside).
+
+        Parameters
+        ----------
+        x : array_like
+            Position along the outline from the notch's middle, in half-lengths.
+
+        Returns
+        -------
+        numpy.ndarray
+
+        Examples
+        --------
+        >>> Notch("edge1", at=40.0, length=20.0, depth=2.0).profile([0.0, 0.6, 1.0]).tolist()
+        [2.0, 1.6, 0.0]
+        """
         x = np.asarray(x, dtype=float)
         return np.where(np.abs(x) < 1.0, self.depth * np.sqrt(np.clip(1.0 - x * x, 0, None)), 0.0)
 
@@ -203,7 +224,13 @@ class DrillGeometry:
 
     @property
     def chisels(self) -> tuple:
-        """``(chisel, chisel_2)`` with the default of ``chisel_2`` filled in."""
+        """``(chisel, chisel_2)`` with the default of ``chisel_2`` filled in.
+
+        Examples
+        --------
+        >>> DrillGeometry().chisels, DrillGeometry(chisel_2=42.0).chisels
+        ((30.0, 30.0), (30.0, 42.0))
+        """
         return (self.chisel, self.chisel if self.chisel_2 is None else self.chisel_2)
 
     def validate(self):
