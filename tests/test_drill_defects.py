@@ -145,6 +145,10 @@ def _errors(k: int) -> dict:
         s = next(s for s in found.straightness if s.edge == key)
         out["straightness"].append(s.straightness - lip["straightness_px"])
     out["eccentricity"] = math.dist(found.eccentricity.vector, tr["defects"]["eccentricity"]["vector"])
+    out["lip_length"] = []
+    for lip in tr["defects"]["lips"]:
+        key = next(k2 for k2, v in tr["corners"].items() if v["edge"] == lip["edge"])
+        out["lip_length"].append(found.lip_lengths[key] - lip["length_px"])
     return out
 
 
@@ -171,6 +175,10 @@ def test_rendered_drill_defects(k):
     assert all(abs(d) <= DEPTH_TOL for d in e["depth"]), e["depth"]
     assert all(abs(d) <= STRAIGHTNESS_TOL for d in e["straightness"]), e["straightness"]
     assert e["eccentricity"] <= ECCENTRICITY_TOL, e["eccentricity"]
+    # lip lengths end at the edge's last inlier, before the blurred inner corner: short by
+    # up to 3 px; both alike, so their difference (unequal lips) within 1 px
+    la, lc = e["lip_length"]
+    assert -3.0 <= la <= 0.5 and -3.0 <= lc <= 0.5 and abs(la - lc) <= 1.0, e["lip_length"]
     r, m = _measured(k)
     assert all(s.verdict == "certified" for s in m.defects.straightness)
 
@@ -370,6 +378,7 @@ def test_cli_synthesize_notches_then_measure(tmp_path, capsys):
     dd = doc["defects"]
     assert sorted((d["where"], d["kind"]) for d in dd["departures"]) == [("edge A", "chip"),
                                                                           ("margin", "burr")]
+    assert [x["edge"] for x in dd["lips"]] == ["A", "C"]
     assert abs(dd["eccentricity"]["px"] - 1.2) < 0.05
     for d in dd["departures"]:
         want = 1.5 if d["kind"] == "chip" else 1.0

@@ -168,6 +168,11 @@ def _format_defects(dd: dict, f, sc) -> list:
         br = f", proved [{f(b[0])}, {f(b[1])}] px" if b else ""
         out.append(f"  straightness {s['edge']}    {f(s['px'])} px{um(s['um'])} (minimum zone, "
                    f"{s['n_points']} points, {s['verdict']}{br})")
+    lips = dd.get("lips") or []
+    if len(lips) == 2:
+        la, lc = (x["length_px"] for x in lips)
+        out.append(f"  lips              {f(la)} and {f(lc)} px from the corners "
+                   f"(difference {f(abs(la - lc))} px{um(abs(la - lc) if sc else None)})")
     if not dd["departures"]:
         out.append("  chips and burrs   none above the threshold")
     for k, p in enumerate(dd["departures"], 1):

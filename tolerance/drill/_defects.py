@@ -256,6 +256,9 @@ class DrillDefects:
         ``T`` and ``U`` (``U`` ``None`` when not given).
     scale : float or None
         Micrometres per pixel.
+    lip_lengths : dict
+        ``"A"``, ``"C"``: each cutting edge's length from its corner to the inner end of its
+        points, pixels (unequal lips: their difference).
     references : dict
         The robust refits: ``margin`` (centre, semi-axes, angle) and ``edges`` (unit normal
         line coefficients, normal out of the face).
@@ -289,6 +292,7 @@ class DrillDefects:
     uncertainty_um: float | None
     scale: float | None
     references: dict
+    lip_lengths: dict = None
 
     @property
     def chips(self) -> tuple:
@@ -321,6 +325,8 @@ class DrillDefects:
                               "definition": "minimum zone (ISO 12780-1 MZLI)"}
                              for s in self.straightness],
             "departures": [d.to_dict(sc) for d in self.departures],
+            "lips": [{"edge": k, "length_px": v, "length_um": None if sc is None else v * sc}
+                     for k, v in (self.lip_lengths or {}).items()],
             "threshold_px": self.threshold_px,
             "sigma_px": dict(self.sigma_px),
             "decisions": [d.to_dict() for d in self.decisions],
@@ -515,7 +521,7 @@ def _allowance(value, *coords) -> float:
 def inspect_defects(margin, edges, corners, *, contour_margin=None, contour_edges=None,
                     corner_values=None, scale=None, tolerance=DEFAULT_TOLERANCE_UM,
                     uncertainty=None, chip_threshold=DEFAULT_CHIP_THRESHOLD_PX,
-                    corner_reach=(0.0, 0.0)) -> DrillDefects:
+                    corner_reach=(0.0, 0.0), lip_lengths=None) -> DrillDefects:
     """Eccentricity, lip straightness, chips and burrs of a drill tip, and the decisions.
 
     Parameters
@@ -540,6 +546,9 @@ def inspect_defects(margin, edges, corners, *, contour_margin=None, contour_edge
     corner_reach : pair of float
         Points within these distances of A and C belong to the corner's rounding and are
         not searched for departures.
+    lip_lengths : dict, optional
+        ``"A"``, ``"C"``: the edges' lengths from their corners, pixels; default the
+        farthest of ``edges``' points from the corner, along the edge.
 
     Returns
     -------
@@ -704,7 +713,13 @@ def inspect_defects(margin, edges, corners, *, contour_margin=None, contour_edge
                                            float(-(nrm @ np.array(ln.point)))],
                        "n_points": ln.n_points}
                       for k, ln, nrm in zip(labels, lines, outs)]}
+    if lip_lengths is None:
+        lip_lengths = {}
+        for k, e, ln in zip(labels, eps, lines):
+            tpos = (e - cpts[k]) @ np.array(ln.direction)
+            lip_lengths[k] = float(np.max(np.abs(tpos)))
     return DrillDefects(eccentricity=ecc, straightness=tuple(straight),
+                        lip_lengths={k: float(v) for k, v in lip_lengths.items()},
                         departures=tuple(sorted(deps, key=lambda d: (d.where, d.at))),
                         threshold_px=float(thr), sigma_px=sig, decisions=tuple(decisions),
                         overall=overall, tolerance_um=float(t_lim),

@@ -262,7 +262,7 @@ def _image_defects(img, m, p, nrm, blur, edges_used, guard, *, scale, tolerance,
     band = max(4.0, 0.05 * min(m.semi_axes))
     end_guard = 2.0 + 3.0 * blur + HALF_LENGTH_LONG
     on_edge = np.zeros(len(q), bool)
-    lips = []
+    lips, lengths = [], {}
     for key, ln, used in zip(("A", "C"), m.edges, edges_used):
         A = np.array(m.corners[key].point)
         d = np.array(ln.direction)
@@ -270,6 +270,7 @@ def _image_defects(img, m, p, nrm, blur, edges_used, guard, *, scale, tolerance,
         if np.median(t[used]) < 0:
             d, t = -d, -t
         t_end = float(np.max(t[used]))
+        lengths[key] = t_end
         sel = (np.abs(ln.distance(q)) < band) & (t > reach[key] + HALF_LENGTH_LONG) & \
             (t < t_end - end_guard)
         lips.append(q[sel])
@@ -292,7 +293,8 @@ def _image_defects(img, m, p, nrm, blur, edges_used, guard, *, scale, tolerance,
               for k, c in m.corners.items()}
     return inspect_defects(q[mar], lips, {k: c.point for k, c in m.corners.items()},
                            corner_values=values, scale=scale, tolerance=tolerance,
-                           uncertainty=uncertainty, chip_threshold=chip_threshold)
+                           uncertainty=uncertainty, chip_threshold=chip_threshold,
+                           lip_lengths=lengths)
 
 
 #: Formats of the overlay picture, by file extension.
