@@ -420,3 +420,15 @@ def test_cli_notch_errors(tmp_path, capsys):
                   str(tmp_path / "a.json"), "--notch", *notch])
         assert exc.value.code == 2 and match in capsys.readouterr().err
         assert not (tmp_path / "a.png").exists()
+
+
+def test_too_small_an_image_reports_why_the_defects_are_not_evaluated(tmp_path, capsys):
+    r = render_drill(width=70, height=70, center=(35, 35), semi_axes=(25, 25), offset=6,
+                     chisel=3, corner_radii=(1, 1), noise=0.5)
+    m = measure_drill_image(r.image).measurement
+    assert m.defects is None and "too few outline points" in m.defects_reason
+    assert m.to_dict()["defects"]["evaluated"] is False
+    from tolerance.drill import save_rendered
+    save_rendered(r, tmp_path / "s.png")
+    assert main(["drill", "--image", str(tmp_path / "s.png"), "--tolerance", "0.5"]) == 0
+    assert "defects: not evaluated (too few" in capsys.readouterr().out

@@ -149,7 +149,9 @@ def format_drill_report(d: dict) -> str:
                      f"{f(s0['px'])} px{u0} (seed 000), {f(s1['px'])} px{u1} (seed 001), "
                      f"{f(s1['circle_px'])} px (seed 001, circle D/2)")
     dd = d.get("defects")
-    if dd is not None:
+    if dd is not None and dd.get("evaluated", True) is False:
+        lines.append(f"defects: not evaluated ({dd['reason']})")
+    elif dd is not None:
         lines += _format_defects(dd, f, sc)
     return "\n".join(lines)
 
@@ -332,6 +334,6 @@ def _run(args) -> int:
         print(format_drill_report(doc))
     found = doc.get("defects")
     if args.tolerance is not None and found is not None and \
-            found["overall"] == NONCONFORMANCE_PROVED:
+            found.get("overall") == NONCONFORMANCE_PROVED:
         return 5
     return 0

@@ -583,7 +583,6 @@ def inspect_defects(margin, edges, corners, *, contour_margin=None, contour_edge
     ...                 scale=0.4569, tolerance="0.4").overall
     'nonconformance proved'
     """
-    from ._measure import fit_line  # noqa: F401  (the same line fit as the measurement)
     t_lim, u_lim = check_limits(tolerance, uncertainty)
     thr_min = float(chip_threshold)
     if not (math.isfinite(thr_min) and thr_min > 0):

@@ -172,11 +172,14 @@ def measure_drill_image(image, *, method: str = "geometric", scale: float | None
                           scale=scale, corner_definition=corner_definition, rng=rng,
                           defects=False)
     if defects:
-        m = replace(m, defects=_image_defects(img, m, p, nrm, blur, (e1, e2), guard,
-                                              scale=scale, tolerance=tolerance,
-                                              uncertainty=uncertainty,
-                                              chip_threshold=chip_threshold,
-                                              corner_definition=corner_definition))
+        found = _image_defects(img, m, p, nrm, blur, (e1, e2), guard, scale=scale,
+                               tolerance=tolerance, uncertainty=uncertainty,
+                               chip_threshold=chip_threshold,
+                               corner_definition=corner_definition)
+        if isinstance(found, str):
+            m = replace(m, defects_reason=found)
+        else:
+            m = replace(m, defects=found)
     return DrillImageMeasurement(measurement=m, parts=parts, margin_used=margin,
                                  edges_used=(e1, e2), image_shape=tuple(img.shape))
 
@@ -216,7 +219,8 @@ def _nominal_curvature(m, q, nrm):
 
 def _image_defects(img, m, p, nrm, blur, edges_used, guard, *, scale, tolerance, uncertainty,
                    chip_threshold, corner_definition):
-    """:func:`inspect_defects` on the refined outline points of an image."""
+    """:func:`inspect_defects` on the refined outline points of an image, or the reason
+    (a str) why there are too few points for it."""
     from ._defects import inspect_defects
     # the curvature of the refined outline (the gradient-maximum points carry a 0.07 px
     # wobble that a local fit turns into curvature noise), then the refinement with it
@@ -291,6 +295,11 @@ def _image_defects(img, m, p, nrm, blur, edges_used, guard, *, scale, tolerance,
     mar = (np.abs(fit.residuals(q)) < band) & ~on_edge & ~near_corner & facing
     values = {k: (c.seed000_px if corner_definition == "seed000" else c.seed001_px)
               for k, c in m.corners.items()}
+    short = [f"edge {k}: {len(x)}" for k, x in zip(("A", "C"), lips) if len(x) < 3]
+    if short or mar.sum() < 10:
+        return ("too few outline points beyond the corners' and ends' guards for the defects "
+                f"({', '.join(short) or 'margin: ' + str(int(mar.sum()))} points); the image "
+                "is too small for them")
     return inspect_defects(q[mar], lips, {k: c.point for k, c in m.corners.items()},
                            corner_values=values, scale=scale, tolerance=tolerance,
                            uncertainty=uncertainty, chip_threshold=chip_threshold,

@@ -244,6 +244,8 @@ class DrillMeasurement:
     defects : DrillDefects or None
         Eccentricity, lip straightness, chips and burrs and the decisions on them
         (:func:`tolerance.drill.inspect_defects`); ``None`` when not evaluated.
+    defects_reason : str
+        Why the defects were not evaluated (empty when they were, or were not asked for).
 
     Examples
     --------
@@ -275,6 +277,7 @@ class DrillMeasurement:
     corner_definition: str = "seed000"
     diameter_mean_px: float = float("nan")
     defects: object = None
+    defects_reason: str = ""
 
     def um(self, px: float) -> float | None:
         """A length in pixels converted to micrometres (``None`` without a scale).
@@ -383,6 +386,8 @@ class DrillMeasurement:
         }
         if self.defects is not None:
             doc["defects"] = self.defects.to_dict()
+        elif self.defects_reason:
+            doc["defects"] = {"evaluated": False, "reason": self.defects_reason}
         return doc
 
 
