@@ -58,6 +58,40 @@ def slack_of(extent: float, value: float) -> float:
     return REL_SLACK * value + ABS_SLACK * U * extent
 
 
+def gap_closed(upper: float, lower: float, slack: float) -> bool:
+    """``upper - lower <= slack``, decided exactly (a float subtraction could round a gap
+    just above the slack down to it).
+
+    Examples
+    --------
+    >>> gap_closed(1.0, 1.0 - 2.0 ** -53, 2.0 ** -53)
+    True
+    >>> gap_closed(1.0 + 2.0 ** -52, 2.0 ** -53, 1.0)   # the float gap is 1.0 exactly
+    False
+    >>> gap_closed(1.0, -math.inf, 1.0)
+    False
+    """
+    if not (math.isfinite(upper) and math.isfinite(lower) and math.isfinite(slack)):
+        return False
+    return Fraction(upper) - Fraction(lower) <= Fraction(slack)
+
+
+def closing_target(upper: float, slack: float) -> float:
+    """The least float ``t`` with ``upper - t <= slack`` exactly: a lower bound ``>= t``
+    closes the gap (:func:`gap_closed`).
+
+    Examples
+    --------
+    >>> t = closing_target(1.0, 0.1); gap_closed(1.0, t, 0.1), t <= 0.9
+    (True, True)
+    """
+    t = upper - slack
+    if math.isfinite(t) and math.isfinite(upper) and math.isfinite(slack):
+        while not gap_closed(upper, t, slack):
+            t = math.nextafter(t, math.inf)
+    return t
+
+
 def zone_width_bounds(points, center) -> tuple[float, float]:
     """Rigorous bounds on the width of the thinnest annulus about ``center`` holding every
     point: ``W(c) = max_i |p_i - c| - min_i |p_i - c|`` (ISO 12181-1 RONt about a given
@@ -217,14 +251,14 @@ def _verify_mzc(cert: Certificate, ps: PointSet) -> Verification:
         return Verification(Verdict.UNDECIDED, f"essential subset too large to enumerate "
                                                f"({len(sub)} > {MAX_MZC_SUBSET} points)",
                             upper_bound=w_hi, slack=slack, details=details)
-    lower, info = mzc_lower_bound(ps, sub, C, w_hi - slack)
+    lower, info = mzc_lower_bound(ps, sub, C, closing_target(w_hi, slack))
     witness = info.pop("best", None)
     details.update(info)
     if lower is None:
         return Verification(Verdict.UNDECIDED, info.get("why", "lower bound not established"),
                             upper_bound=w_hi, slack=slack, details=details)
     gap = w_hi - lower
-    if gap <= slack:
+    if gap_closed(w_hi, lower, slack):
         return Verification(Verdict.CERTIFIED,
                             f"zone holds all {n} points; no centre gives a thinner zone for the "
                             f"{len(sub)}-point essential subset (gap {gap:.3g} <= slack {slack:.3g})",
@@ -390,7 +424,7 @@ def _verify_mcc(cert: Certificate, ps: PointSet) -> Verification:
     details = {"points_decided_exactly": ext.n_exact, "support": list(support)}
     upper = r
     gap = upper - lower
-    if gap <= slack:
+    if gap_closed(upper, lower, slack):
         return Verification(Verdict.CERTIFIED,
                             f"circle holds all {ps.n} points; its {len(support)} support points "
                             f"alone need radius >= {lower!r}",
