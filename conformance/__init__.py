@@ -17,8 +17,8 @@ Suites on disk (NIST .ds/.fit, CSV, JSON, SHA-256 manifest) and grading on them
     write_suite, read_suite, read_results, grade_suite, suite_files, RESULT_COLUMNS
 Programs under test run per case (a timeout each; failures recorded, never raised)
     run_program, ProgramRun, parse_program_output
-The conformance report (self-contained HTML)
-    render_html
+The conformance report (self-contained HTML, and the same as JSON: tolerance.conformance/1)
+    render_html, report_model, worst_cases
 """
 
 from ._catalog import ELEMENTS, SOURCES, Case, cases, check_manifest, data_dir, half_unit
@@ -31,6 +31,7 @@ from ._suite import (RESULT_COLUMNS, grade_suite, read_results, read_suite, suit
                      write_suite)
 from ._program import ProgramRun, parse_program_output, run_program
 from ._html import render_html
+from ._report import REPORT_SCHEMA, report_model, worst_cases
 
 __all__ = ["Case", "cases", "data_dir", "check_manifest", "ELEMENTS", "SOURCES",
            "CircleCase", "nist_circle2d", "jywe1999", "Grade", "grade_lsc",
@@ -39,4 +40,5 @@ __all__ = ["Case", "cases", "data_dir", "check_manifest", "ELEMENTS", "SOURCES",
            "generate", "GeneratedCase", "GEN_ELEMENTS", "CRITERIA", "FAMILIES", "MAX_N",
            "min_points", "MC_ELEMENTS", "MC_FAMILIES", "CYLINDER_FAMILIES", "write_suite",
            "read_suite", "read_results", "grade_suite", "suite_files", "RESULT_COLUMNS",
-           "run_program", "ProgramRun", "parse_program_output", "render_html"]
+           "run_program", "ProgramRun", "parse_program_output", "render_html",
+           "report_model", "worst_cases", "REPORT_SCHEMA"]

@@ -10,6 +10,7 @@ import math
 from urllib.parse import quote
 
 from ._performance import PARAMETERS
+from ._report import worst_cases
 
 __all__ = ["render_html", "REPORT_TITLE"]
 
@@ -30,6 +31,8 @@ dl{display:grid;grid-template-columns:max-content auto;gap:.1em 1em;margin:.5em 
 dt{font-weight:600}dd{margin:0}.note{color:#555;font-size:.85em}
 .msg{max-width:28em}td.id{white-space:nowrap}
 svg.plot{margin:.3em .6em .3em 0;font-size:10px}svg.plot text{fill:#333}
+@media print{body{max-width:none;margin:0}section.element{break-before:page}
+tr.case{break-inside:avoid}a{color:inherit}}
 """
 
 
@@ -248,11 +251,7 @@ def render_html(reports, *, suite: str, suite_sha256: str, data_href: str = "") 
         if rep.get("timeout") is not None:
             out.append(f'<p class="note">Run once per case, timeout {rep["timeout"]:g} s; '
                        f"a crash, timeout or unreadable answer fails the case.</p>")
-        worst = sorted(((max((pg.excess / pg.mpe if pg.mpe > 0 else
-                              (math.inf if pg.excess > 0 else 0.0))
-                             for pg in g.parameters.values()) if g.parameters else math.inf,
-                         k) for k, g in rep["grades"].items() if not g.passed),
-                       key=lambda t: -t[0])[:5]
+        worst = worst_cases(rep)
         if worst:
             out.append("<p>Worst cases (largest excess / MPE): " + ", ".join(
                 f'<a href="#{_e(_anchor(i, k))}">{_e(k)}</a> ({_g(r)})' for r, k in worst)
@@ -261,6 +260,8 @@ def render_html(reports, *, suite: str, suite_sha256: str, data_href: str = "") 
             el_docs = [d for d in docs if d["element"] == el]
             el_params = _params_of(el_docs)
             ok = sum(rep["grades"][d["id"]].passed for d in el_docs)
+            out.append(f'<section class="element" data-program="{i}" '
+                       f'data-element="{_e(el)}">')
             out.append(f"<h3>{_e(el)}: {_verdict(ok == len(el_docs))} {ok} of "
                        f"{len(el_docs)} cases passed</h3>")
             out.append(_plots(rep, el_docs))
@@ -281,7 +282,7 @@ def render_html(reports, *, suite: str, suite_sha256: str, data_href: str = "") 
                 cells.append(f'<td class="num">{"" if run is None else f"{run.seconds:.2f}"}'
                              f'</td><td class="msg">{_e(g.message)}</td></tr>')
                 out.append("".join(cells))
-            out.append("</tbody></table>")
+            out.append("</tbody></table></section>")
     out.append('<p class="note">Written by tolerance conformance grade; the reference '
                "values, their uncertainty and the grading rules: docs/conformance.md.</p>")
     out.append("</body></html>")

@@ -25,7 +25,8 @@ JSON or CSV; --timeout seconds per case; a crash, timeout or unreadable answer f
 case).  Both options may be repeated.  ISO 10360-6 performance values (position,
 orientation, size, form), rounding-aware (a value printed with k decimals is allowed half a
 unit of its last digit), against --mpe (default 1e-9 of each case's size; orientation in
-radians).  --html FILE writes the conformance report (an existing file only with --force).
+radians).  --html FILE writes the conformance report, --json-report FILE the same report
+as JSON (schema tolerance.conformance/1); an existing file only with --force.
 
 selfcheck: recompute every minimum-zone and minimum-circumscribed reference of a suite by
 our exact solvers (verdict of the verifier) and by a second route, convex programs in cvxpy
@@ -35,8 +36,8 @@ Exit 4 when a converged case disagrees or a certificate is not certified.
 
 exit codes: 0 success (grade: every case of every program passed); 2 usage error; 3 invalid
 input (a suite file that differs from its manifest, a results file that cannot be read, an
---out that is not an empty folder, an --html file that exists without --force); 4 grade: at
-least one case failed.
+--out that is not an empty folder, an --html or --json-report file that exists without
+--force); 4 grade: at least one case failed.
 """
 
 
@@ -90,7 +91,10 @@ def register(subparsers) -> None:
     r.add_argument("--timeout", type=positive_float, default=60.0,
                    help="seconds per case for --program (default 60)")
     r.add_argument("--html", metavar="FILE", help="write the conformance report (.html)")
-    r.add_argument("--force", action="store_true", help="replace an existing --html file")
+    r.add_argument("--json-report", metavar="FILE", help="write the conformance report as "
+                   "JSON (schema tolerance.conformance/1)")
+    r.add_argument("--force", action="store_true",
+                   help="replace an existing --html or --json-report file")
     r.add_argument("--mpe", help="maximum permissible errors: '1e-6' for every parameter, "
                    "or 'size=1e-6,form=2e-6,position=...,orientation=...'")
     r.add_argument("--json", action="store_true", help="print the grades as JSON")
@@ -147,6 +151,7 @@ def _grade(args) -> int:
 
     from conformance import grade_suite, parse_mpe, read_results, read_suite, run_program
     from conformance._html import render_html
+    from conformance._report import report_model
     from reference import InvalidInputError
     from tolerance.io import Outputs
 
@@ -157,10 +162,13 @@ def _grade(args) -> int:
     suite_files = [os.path.join(args.suite, name) for name in manifest["sha256"]]
     outputs = Outputs(list(args.results) + suite_files + [os.path.join(args.suite,
                                                                        "manifest.json")])
-    if args.html is not None:  # checked before any program runs
-        outputs.add("--html", args.html, formats={".html": "HTML", ".htm": "HTML"})
-        if os.path.lexists(args.html) and not args.force:
-            raise InvalidInputError(f"--html {args.html}: the file exists; give --force to "
+    for opt, path, fmts in (("--html", args.html, {".html": "HTML", ".htm": "HTML"}),
+                            ("--json-report", args.json_report, {".json": "JSON"})):
+        if path is None:  # checked before any program runs
+            continue
+        outputs.add(opt, path, formats=fmts)
+        if os.path.lexists(path) and not args.force:
+            raise InvalidInputError(f"{opt} {path}: the file exists; give --force to "
                                     f"replace it")
     reports = []
     for path in args.results:
@@ -173,11 +181,15 @@ def _grade(args) -> int:
                     if r.status != "ok"}
         rep = grade_suite(args.suite, results, mpe=mpe, failures=failures)
         reports.append(rep | {"program": command, "runs": runs, "timeout": args.timeout})
-    if args.html is not None:
-        mhash = hashlib.sha256(Path(args.suite, "manifest.json").read_bytes()).hexdigest()
-        rel = os.path.relpath(args.suite, os.path.dirname(os.path.abspath(args.html)))
-        outputs.put("--html", render_html(reports, suite=args.suite, suite_sha256=mhash,
-                                          data_href=Path(rel).as_posix() + "/"))
+    mhash = hashlib.sha256(Path(args.suite, "manifest.json").read_bytes()).hexdigest()
+    for opt, path in (("--html", args.html), ("--json-report", args.json_report)):
+        if path is None:
+            continue
+        rel = Path(os.path.relpath(args.suite, os.path.dirname(os.path.abspath(path))))
+        kw = {"suite": args.suite, "suite_sha256": mhash, "data_href": rel.as_posix() + "/"}
+        outputs.put(opt, render_html(reports, **kw) if opt == "--html" else
+                    json.dumps(report_model(reports, **kw), indent=1, allow_nan=False) + "\n")
+    if args.html is not None or args.json_report is not None:
         outputs.commit()
     if args.json:
         docs = [_grade_doc(rep) for rep in reports]
