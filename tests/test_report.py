@@ -34,7 +34,9 @@ TOP_KEYS = {"schema", "feature", "n_points", "input_sha256", "points_sha256", "s
             "format", "exact_input", "indexing", "notes", "dropped_column", "projection",
             "references", "library", "units", "decision",
             # the evaluation (null without one): tests/test_report_roundness.py
-            "parameters", "filter", "harmonics"}
+            "parameters", "filter", "harmonics",
+            # the report metadata ({} without): tests/test_report_meta.py
+            "meta"}
 #: ``units`` (the input's) and ``form`` (RONt in the report unit) name the unit beside
 #: each value group (docs/cli.md, "Units")
 ENTRY_KEYS = {

@@ -10,6 +10,7 @@ Input
     read_points, load_example, example_names, LoadedPoints, PlaneProjection
 Reports (:mod:`tolerance.report`)
     circle_report, CircleReport, to_json, to_text, to_html
+    roundness (points, array or path -> the CircleReport, as ``tolerance circle``)
 Errors
     ToleranceError, InvalidInputError
 Version
@@ -36,13 +37,15 @@ __all__ = [
     "maximum_inscribed_circle",
     "read_points", "load_example", "example_names", "LoadedPoints", "PlaneProjection",
     "circle_report", "CircleReport", "to_json", "to_text", "to_html",
+    "roundness",
 ]
 
 # The names above are imported on first use (PEP 562): ``tolerance --version`` and
 # ``--help`` need none of them, and numpy, scipy and the solvers cost ~0.2 s to import.
 _FROM = {name: "reference" for name in __all__[1:13]}
 _FROM.update({name: "tolerance.io" for name in __all__[13:18]})
-_FROM.update({name: "tolerance.report" for name in __all__[18:]})
+_FROM.update({name: "tolerance.report" for name in __all__[18:23]})
+_FROM["roundness"] = "tolerance._api"
 
 
 def __getattr__(name):

@@ -24,14 +24,15 @@ from ._fitters import add_fitter_arguments, check_fitter_options, format_fitters
 from ._args import decimal_text
 from ._main import EXIT_NOT_CERTIFIED, EXIT_OK, EXIT_OUT_OF_TOLERANCE
 from ..report import (CERTIFICATES_SCHEMA, REFERENCES, REPORT_SCHEMA, CircleReport,
-                      certificates_document, circle_report, describe_input, json_safe, to_html,
-                      to_json, to_pdf, to_text)
+                      certificates_document, check_meta, circle_report, json_safe,
+                      parse_meta_item, read_meta_file, to_html, to_json, to_pdf, to_text)
 from ..filters import CUTOFFS_UPR, FILTER_TYPES, evaluate_roundness
 from ..report._decision import (CONFORMANCE_PROVED, DECISION_REFERENCES,
                                 NONCONFORMANCE_PROVED, UNITS, check_limits)
 
 __all__ = ["register", "evaluate_circles", "report_date", "exit_status", "REFERENCES",
-           "REPORT_SCHEMA", "CERTIFICATES_SCHEMA", "json_safe", "looks_polar"]
+           "REPORT_SCHEMA", "CERTIFICATES_SCHEMA", "json_safe", "looks_polar",
+           "roundness_report", "evaluate_report"]
 
 # a MIC that the solver refuses (short arc) or cannot certify does not fail the command
 _MAY_FAIL = frozenset({"MIC"})
@@ -62,6 +63,16 @@ Gaussian filter of the closed profile (about the LSC centre, resampled onto equi
 angles when needed; at least 7 points per cut-off undulation, ISO 12181-2) and the four
 references and parameters of the filtered profile (computed, not proved); --harmonics N
 the amplitudes of undulations 1..N. The HTML and PDF reports draw the polar plot.
+
+metadata: --meta KEY=VALUE (repeatable) and --meta-file FILE (a JSON object or KEY=VALUE
+lines) for part, drawing, operator, instrument, probe, temperature, customer or any other
+key (a letter, then letters, digits, '_', '.', '-'; at most 32 characters); values
+printable, at most 200 characters; --meta overrides the same key of --meta-file. Shown in
+the text, HTML, PDF and JSON ("meta") reports.
+
+digits: printed lengths are rounded to the second significant digit of the proved
+numerical uncertainty, or of --uncertainty U when given (GUM 7.2.6); --digits N prints N
+decimals instead. --json always keeps full precision.
 
 exit codes: 0 every certificate certified (a MIC refused or left undecided on a short arc
 is reported, not counted) and no nonconformance proved; 2 usage error; 3 invalid input
@@ -99,6 +110,15 @@ def register(subparsers) -> None:
     p.add_argument("--part", metavar="TEXT",
                    help="part or drawing identification for the --html and --pdf header "
                         "(default: a blank line to fill in)")
+    p.add_argument("--meta", action="append", metavar="KEY=VALUE",
+                   help="report metadata (part, drawing, operator, instrument, probe, "
+                        "temperature, customer or a free key); repeatable")
+    p.add_argument("--meta-file", metavar="FILE",
+                   help="report metadata from a sidecar: a JSON object or KEY=VALUE lines "
+                        "('#' comments); --meta entries override its keys")
+    p.add_argument("--digits", type=int, metavar="N",
+                   help="print lengths with N decimals (0..30) instead of the uncertainty "
+                        "rule; the JSON keeps full precision")
     p.add_argument("--filter", type=int, choices=CUTOFFS_UPR, metavar="UPR",
                    help="ISO 16610-21 Gaussian filter of the profile with this cut-off in "
                         "undulations per revolution (ISO 12181-2: "
@@ -254,9 +274,7 @@ def _decision_options(args) -> None:
         err(f"--tolerance/--uncertainty: {exc}")
 
 
-def _refuse_polar(args, points) -> None:
-    if args.xy or getattr(points, "projection", None) is not None:
-        return
+def _refuse_polar(points) -> None:
     kind = looks_polar(points.values)
     if kind is None:
         return
@@ -266,7 +284,7 @@ def _refuse_polar(args, points) -> None:
         f"coordinates (theta in {unit}, increasing over at least half a turn; r nearly "
         "constant), not x, y: read as x, y they give a meaningless roundness. Convert them "
         "to x = r cos(theta), y = r sin(theta), or pass --xy to evaluate the columns as "
-        "x, y anyway")
+        "x, y anyway (xy=True in Python)")
 
 
 def _pdf_options(args, outputs) -> None:
@@ -287,23 +305,109 @@ def _pdf_options(args, outputs) -> None:
                          'pip install "tolerance[report]"') from None
 
 
-def evaluate_report(args, points):
+def roundness_report(points, *, tolerance=None, uncertainty=None, filter=None,
+                     filter_type=None, harmonics=None, units="mm", report_units=None,
+                     decision_reference=None, part=None, date=None, meta=None, digits=None,
+                     xy=False):
     """``(results, report)``: the four references of ``points`` and their
-    :class:`CircleReport` with the options of ``args`` (this command's parsed arguments);
-    ``to_json(report)`` is what ``--json`` prints (also each record of ``tolerance
-    batch``)."""
-    _refuse_polar(args, points)
+    :class:`CircleReport` -- the one code path of ``tolerance circle``, ``tolerance
+    batch`` and :func:`tolerance.roundness` (which documents the arguments).
+
+    Invalid option values are a ``ValueError`` naming the option; a file that looks like
+    polar ``(theta, r)`` columns is an :class:`InvalidInputError` unless ``xy``.
+
+    Examples
+    --------
+    >>> import reference
+    >>> pts = reference.validate_points([[1, 0], [0, 1], [-1, 0], [0, -1.01]])
+    >>> results, rep = roundness_report(pts, tolerance="0.02", digits=4)
+    >>> sorted(results), rep.decision.result, rep.fmt_form(rep["MZC"].result.ront)
+    (['LSC', 'MCC', 'MIC', 'MZC'], 'conformance proved', '0.0050')
+    """
+    if filter is not None and filter not in CUTOFFS_UPR:
+        raise ValueError(f"filter must be one of {', '.join(map(str, CUTOFFS_UPR))} UPR "
+                         f"(ISO 12181-2); got {filter!r}")
+    if filter_type is not None and filter is None:
+        raise ValueError("filter_type needs a filter cut-off (UPR)")
+    if filter_type is not None and filter_type not in FILTER_TYPES:
+        raise ValueError(f"filter_type must be one of {', '.join(FILTER_TYPES)}; "
+                         f"got {filter_type!r}")
+    if harmonics is not None and (isinstance(harmonics, bool) or int(harmonics) != harmonics
+                                  or harmonics < 1):
+        raise ValueError(f"harmonics must be an integer >= 1; got {harmonics!r}")
+    if tolerance is not None:
+        check_limits(tolerance, uncertainty)
+    meta = check_meta(meta)  # before the solvers: a bad entry costs nothing
+    if not xy and getattr(points, "projection", None) is None:
+        _refuse_polar(points)
     results = evaluate_circles(points)
-    evaluation = evaluate_roundness(points, results, cutoff=args.filter,
-                                    filter_type=args.filter_type or "gaussian",
-                                    n_harmonics=args.harmonics)
-    report = circle_report(results, **describe_input(points), part=args.part,
-                           date=report_date() if (args.html or args.pdf) else None,
-                           units=args.units, evaluation=evaluation,
-                           form_units=args.report_units, tolerance=args.tolerance,
-                           uncertainty=args.uncertainty,
-                           decision_reference=args.decision_reference or "MZC")
+    evaluation = evaluate_roundness(points, results, cutoff=filter,
+                                    filter_type=filter_type or "gaussian",
+                                    n_harmonics=None if harmonics is None else int(harmonics))
+    report = circle_report(results, points=points, part=part, date=date, units=units,
+                           evaluation=evaluation, form_units=report_units,
+                           tolerance=tolerance, uncertainty=uncertainty,
+                           decision_reference=decision_reference or "MZC", meta=meta,
+                           digits=digits)
     return results, report
+
+
+def evaluate_report(args, points):
+    """``(results, report)``: :func:`roundness_report` with the options of ``args`` (this
+    command's parsed arguments; ``args.meta_items`` the checked metadata, set by the
+    command); ``to_json(report)`` is what ``--json`` prints (also each record of
+    ``tolerance batch``)."""
+    return roundness_report(
+        points, tolerance=args.tolerance, uncertainty=args.uncertainty, filter=args.filter,
+        filter_type=args.filter_type, harmonics=args.harmonics, units=args.units,
+        report_units=args.report_units, decision_reference=args.decision_reference,
+        part=args.part, date=report_date() if (args.html or args.pdf) else None,
+        meta=getattr(args, "meta_items", None), digits=getattr(args, "digits", None),
+        xy=args.xy)
+
+
+#: largest --meta-file read (bytes)
+_META_FILE_MAX = 65536
+
+
+def _meta_options(args) -> None:
+    """``--meta`` and ``--meta-file`` checked into ``args.meta_items`` (usage errors, exit
+    2, before any points are read)."""
+    err = args._parser.error
+    entries: dict[str, object] = {}
+    if args.meta_file is not None:
+        try:
+            with open(args.meta_file, "rb") as fh:
+                raw = fh.read(_META_FILE_MAX + 1)
+        except OSError as exc:
+            err(f"--meta-file {args.meta_file}: cannot be read ({exc.strerror or exc})")
+        if len(raw) > _META_FILE_MAX:
+            err(f"--meta-file {args.meta_file}: larger than {_META_FILE_MAX} bytes")
+        try:
+            text = raw.decode("utf-8-sig")
+            pairs = check_meta(read_meta_file(text, f"--meta-file {args.meta_file}"))
+        except UnicodeDecodeError:
+            err(f"--meta-file {args.meta_file}: not UTF-8 text")
+        except ValueError as exc:
+            msg = str(exc)
+            err(msg if msg.startswith("--meta-file") else f"--meta-file {args.meta_file}: {msg}")
+        entries.update(pairs)
+    given: dict[str, object] = {}
+    for item in args.meta or ():
+        try:
+            ((key, value),) = check_meta([parse_meta_item(item)])
+        except ValueError as exc:
+            err(f"--meta: {exc}")
+        if key in given:
+            err(f"--meta: the key {key!r} is given twice")
+        given[key] = value
+    entries.update(given)
+    if args.part is not None and "part" in entries:
+        err("--part and --meta part=...: give the part once")
+    try:
+        args.meta_items = check_meta(entries)
+    except ValueError as exc:
+        err(f"--meta: {exc}")
 
 
 def _run(args) -> int:
@@ -313,7 +417,10 @@ def _run(args) -> int:
         args._parser.error("--filter-type needs --filter UPR")
     if args.harmonics is not None and args.harmonics < 1:
         args._parser.error(f"--harmonics must be >= 1; got {args.harmonics}")
+    if args.digits is not None and not 0 <= args.digits <= 30:
+        args._parser.error(f"--digits must be from 0 to 30; got {args.digits}")
     _decision_options(args)
+    _meta_options(args)
     if (args.file is None) == (args.example is None):
         args._parser.error("give exactly one of FILE (or '-') and --example NAME")
     # every output path is checked before the work, and written only after all of it

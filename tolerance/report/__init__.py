@@ -23,6 +23,11 @@ Units and decisions (``_decision.py``)
     on a RONt limit T with expanded uncertainty U: conformance proved, nonconformance proved,
     not proved either way); ``circle_report(..., units=, form_units=, tolerance=,
     uncertainty=, decision_reference=)`` carries them
+Metadata (``_meta.py``)
+    META_KEYS (part, drawing, operator, instrument, probe, temperature, customer; free keys
+    allowed), check_meta (printable values, bounded lengths), parse_meta_item, read_meta_file
+    (a JSON object or KEY=VALUE lines); ``circle_report(..., meta=)`` carries them to every
+    rendering (JSON ``meta``)
 Rounding (``_rounding.py``)
     decimals_for_uncertainty, round_half_even; fixed_point (the other tables: no ``-0``)
 Constants
@@ -51,7 +56,8 @@ input's finest reading resolution is stated next to it so that the reader can ju
 *Rounding to that place* -- ISO 80000-1:2009, Annex B: the reported value is the integer
 multiple of the rounding interval nearest to the exact (binary) value, and of two equally
 near multiples the even one (rule A): :func:`round_half_even`.  ``-0`` is printed as ``0``.
-Proved bounds in the verification section are printed unrounded (shortest round-trip
+``circle_report(..., digits=N)`` (``--digits N``) replaces the rule by ``N`` decimals for
+every printed length.  Proved bounds in the verification section are printed unrounded (shortest round-trip
 float), because rounding a bound to nearest would no longer bracket the optimum.
 
 Examples
@@ -76,6 +82,7 @@ from ._element import ELEMENTS, element_report, format_element_report
 from ._form import form_report
 from ._html import to_html
 from ._pdf import to_pdf
+from ._meta import META_KEYS, check_meta, parse_meta_item, read_meta_file
 from ._json import CERTIFICATES_SCHEMA, certificates_document, json_safe, to_json
 from ._rounding import decimals_for_uncertainty, fixed_point, round_half_even
 from ._text import format_form_report, to_text
@@ -85,13 +92,14 @@ __all__ = ["CircleReport", "ReferenceEntry", "circle_report", "describe_input", 
            "json_safe", "REFERENCES", "ISO_12181_1", "REPORT_SCHEMA",
            "form_report", "format_form_report", "certificates_document", "CERTIFICATES_SCHEMA",
            "fixed_point", "element_report", "format_element_report", "ELEMENTS",
-           "UNITS", "Decision", "decide", "unit_factor", "to_pdf"]
+           "UNITS", "Decision", "decide", "unit_factor", "to_pdf", "META_KEYS", "check_meta",
+           "parse_meta_item", "read_meta_file"]
 
 # The public functions are documented, shown and doctested as ``tolerance.report.NAME``
 # (numpy's ``set_module`` convention): their examples run with this namespace.
 for _func in (circle_report, describe_input, to_json, to_text, to_html, json_safe,
               decimals_for_uncertainty, round_half_even, form_report, format_form_report,
               certificates_document, fixed_point, element_report, format_element_report,
-              decide, unit_factor, to_pdf):
+              decide, unit_factor, to_pdf, check_meta, parse_meta_item, read_meta_file):
     _func.__module__ = __name__
 del _func

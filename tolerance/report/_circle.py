@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import math
+import operator
 import platform
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -17,6 +18,7 @@ from typing import Any
 from reference import Verdict
 
 from ._decision import DECISION_REFERENCES, Decision, decide, unit_factor, _unit
+from ._meta import check_meta
 from ._rounding import decimals_for_uncertainty, round_half_even
 
 __all__ = ["CircleReport", "ReferenceEntry", "circle_report", "describe_input",
@@ -174,6 +176,13 @@ class CircleReport:
         The profile about the LSC centre, RONt/p/v/q unfiltered and filtered (ISO 16610-21
         Gaussian), the harmonics (:func:`tolerance.filters.evaluate_roundness`); ``None``:
         the report shows the reference circles only.
+    meta : tuple of (str, str)
+        Report metadata (part, drawing, operator, instrument, probe, temperature, customer,
+        free keys), validated by :func:`tolerance.report.check_meta`, in the given order.
+    digits : int or None
+        Decimal places of every printed length (centres, radii, RONt and the parameters),
+        overriding the rounding rule (``--digits``); ``None``: the rule.  The JSON keeps
+        full precision either way.
 
     Examples
     --------
@@ -213,6 +222,63 @@ class CircleReport:
     form_units: str = "mm"
     decision: Decision | None = None
     evaluation: Any = field(default=None, hash=False, compare=False)
+    meta: tuple[tuple[str, str], ...] = ()
+    digits: int | None = None
+
+    def to_text(self) -> str:
+        """:func:`tolerance.report.to_text` of this report (what ``tolerance circle``
+        prints).
+
+        Examples
+        --------
+        >>> import tolerance
+        >>> rep = tolerance.roundness([[1, 0], [0, 1], [-1, 0], [0, -1]])
+        >>> rep.to_text().startswith("circle: 4 points")
+        True
+        """
+        from ._text import to_text
+
+        return to_text(self)
+
+    def to_json(self) -> dict:
+        """:func:`tolerance.report.to_json` of this report (the ``tolerance.circle/1``
+        document, full precision).
+
+        Examples
+        --------
+        >>> import tolerance
+        >>> tolerance.roundness([[1, 0], [0, 1], [-1, 0], [0, -1]]).to_json()["schema"]
+        'tolerance.circle/1'
+        """
+        from ._json import to_json
+
+        return to_json(self)
+
+    def to_html(self) -> str:
+        """:func:`tolerance.report.to_html` of this report (one printable page).
+
+        Examples
+        --------
+        >>> import tolerance
+        >>> tolerance.roundness([[1, 0], [0, 1], [-1, 0], [0, -1]]).to_html()[:15]
+        '<!DOCTYPE html>'
+        """
+        from ._html import to_html
+
+        return to_html(self)
+
+    def to_pdf(self) -> bytes:
+        """:func:`tolerance.report.to_pdf` of this report (needs matplotlib).
+
+        Examples
+        --------
+        >>> import tolerance
+        >>> tolerance.roundness([[1, 0], [0, 1], [-1, 0], [0, -1.01]]).to_pdf()[:5]
+        b'%PDF-'
+        """
+        from ._pdf import to_pdf
+
+        return to_pdf(self)
 
     def __getitem__(self, name: str) -> ReferenceEntry:
         """The entry named ``name`` (``"LSC"``, ``"MZC"``, ``"MCC"``, ``"MIC"``)."""
@@ -273,7 +339,15 @@ class CircleReport:
         >>> rep = circle_report(res, source=None, input_sha256="0" * 64, n_points=4)
         >>> rep.decimals == decimals_for_uncertainty(rep.uncertainty)
         True
+
+        ``digits`` overrides the rule:
+
+        >>> circle_report(res, source=None, input_sha256="0" * 64, n_points=4,
+        ...               digits=3).decimals
+        3
         """
+        if self.digits is not None:
+            return self.digits
         u = self.uncertainty
         return decimals_for_uncertainty(u) if u > 0 else 6
 
@@ -322,6 +396,8 @@ class CircleReport:
         >>> rep.form_decimals == rep.decimals - 3
         True
         """
+        if self.digits is not None:
+            return self.digits
         u = self.uncertainty
         big_u = self.measurement_uncertainty
         if big_u is not None:
@@ -496,8 +572,9 @@ def _resolution(text) -> str | None:
     return None if exp is None else format(Decimal(1).scaleb(exp), "f")
 
 
-def circle_report(results: Mapping[str, Any], *, source: str | None, input_sha256: str,
-                  n_points: int, notes: Sequence[str] = (), points_sha256: str | None = None,
+def circle_report(results: Mapping[str, Any], *, points=None, source: str | None = None,
+                  input_sha256: str | None = None, n_points: int | None = None,
+                  notes: Sequence[str] | None = None, points_sha256: str | None = None,
                   format: str | None = None, exact_input: str | None = None,
                   dropped_column: str | None = None,
                   projection: Mapping[str, Any] | None = None,
@@ -506,7 +583,7 @@ def circle_report(results: Mapping[str, Any], *, source: str | None, input_sha25
                   environment: Sequence[tuple[str, str]] | None = None,
                   units: str = "mm", form_units: str | None = None, tolerance=None,
                   uncertainty=None, decision_reference: str = "MZC",
-                  evaluation=None) -> CircleReport:
+                  evaluation=None, meta=None, digits: int | None = None) -> CircleReport:
     """Gather the four reference circles and the input's facts into a :class:`CircleReport`.
 
     A pure function: no solver, no verifier, no I/O, no clock.
@@ -517,8 +594,12 @@ def circle_report(results: Mapping[str, Any], *, source: str | None, input_sha25
         ``{"LSC": CircleResult, "MZC": ..., "MCC": ..., "MIC": ...}``; a value may be an
         exception (a MIC refused on a short arc), reported as *not evaluated* with its
         message.  Each result's ``verification`` is reported as it is.
+    points : PointSet, optional
+        The points the results were computed from: every fact below that is not given is
+        taken from :func:`describe_input` of them (the hashes are computed, not typed).
     source, input_sha256, n_points, notes
-        Where the points came from, the SHA-256 of the input bytes, how many, notes.
+        Where the points came from, the SHA-256 of the input bytes, how many, notes
+        (``input_sha256`` and ``n_points`` are required without ``points``).
     points_sha256, format, exact_input, dropped_column, projection, resolution
         Further facts about the input: :func:`describe_input` gives them all.
     part, date : str, optional
@@ -541,6 +622,13 @@ def circle_report(results: Mapping[str, Any], *, source: str | None, input_sha25
         From :func:`tolerance.filters.evaluate_roundness` on the same points and
         ``results``: the parameters, the filtered profile, the harmonics and the polar plot
         of the renderings.
+    meta : mapping or iterable of (key, value), optional
+        Report metadata (:func:`tolerance.report.check_meta`: printable values, bounded
+        lengths; a bad entry is a ``ValueError``); a ``part`` entry is also the header's
+        part when ``part`` is not given (both given and different: ``ValueError``).
+    digits : int, optional
+        Decimal places of the printed lengths, ``0 <= digits <= 30``, instead of the
+        rounding rule (:attr:`CircleReport.decimals`); the JSON keeps full precision.
 
     Returns
     -------
@@ -556,8 +644,42 @@ def circle_report(results: Mapping[str, Any], *, source: str | None, input_sha25
     ('certified', '1.0000000000...')
     >>> rep.uncertainty < 1e-10 and rep.decimals == decimals_for_uncertainty(rep.uncertainty)
     True
+
+    With ``points`` the hashes and counts come from the points themselves:
+
+    >>> rep = circle_report(res, points=pts, meta={"operator": "A. Smith"}, digits=4)
+    >>> rep.input_sha256 == pts.sha256(), rep.n_points, rep.meta, rep.fmt(1 / 3)
+    (True, 4, (('operator', 'A. Smith'),), '0.3333')
     """
     from .. import __version__
+
+    given = {"source": source, "input_sha256": input_sha256, "n_points": n_points,
+             "notes": notes, "points_sha256": points_sha256, "format": format,
+             "exact_input": exact_input, "dropped_column": dropped_column,
+             "projection": projection, "resolution": resolution}
+    if points is not None:
+        for key, value in describe_input(points).items():
+            if given[key] is None:
+                given[key] = value
+    elif input_sha256 is None or n_points is None:
+        raise TypeError("circle_report needs points=, or input_sha256= and n_points=")
+    source, input_sha256, n_points = given["source"], given["input_sha256"], given["n_points"]
+    notes, points_sha256, format = given["notes"] or (), given["points_sha256"], given["format"]
+    exact_input, dropped_column = given["exact_input"], given["dropped_column"]
+    projection, resolution = given["projection"], given["resolution"]
+    meta = check_meta(meta)
+    meta_part = dict(meta).get("part")
+    if part is not None and meta_part is not None and str(part) != meta_part:
+        raise ValueError(f"part {part!r} and meta part {meta_part!r} differ: give one")
+    part = meta_part if part is None else part
+    if digits is not None:
+        try:
+            ok = not isinstance(digits, bool) and 0 <= operator.index(digits) <= 30
+        except TypeError:
+            ok = False
+        if not ok:
+            raise ValueError(f"digits must be an integer from 0 to 30; got {digits!r}")
+        digits = operator.index(digits)
 
     missing = [name for name, _, _ in REFERENCES if name not in results]
     if missing:
@@ -591,7 +713,8 @@ def circle_report(results: Mapping[str, Any], *, source: str | None, input_sha25
         resolution=resolution, part=part, date=date, library_version=__version__,
         environment=tuple((str(a), str(b)) for a, b in
                           (environment if environment is not None else _environment())),
-        units=units, form_units=form_units, decision=decision, evaluation=evaluation)
+        units=units, form_units=form_units, decision=decision, evaluation=evaluation,
+        meta=meta, digits=digits)
 
 
 # ------------------------------------------------- views shared by the text and HTML renderings

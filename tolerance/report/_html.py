@@ -164,6 +164,13 @@ def to_html(report: CircleReport) -> str:
       f"{_e(form_unit)}" + ("" if report.units == report.form_units else
                              f", converted exactly ({_e(UNIT_DEFINITIONS)})")
       + "</td></tr>")
+    extra = [(k, v) for k, v in report.meta if k != "part"]
+    for i in range(0, len(extra), 2):  # two entries a row, as the header above
+        pair = extra[i:i + 2]
+        span = "" if len(pair) == 2 else ' colspan="3"'
+        w('<tr class="meta-entry">' + "".join(
+            f"<th>{_e(k.capitalize())}</th><td{span}>{_e(v)}</td>" for k, v in pair)
+          + "</tr>")
     w("</table>")
 
     w("<section>")
@@ -196,10 +203,15 @@ def to_html(report: CircleReport) -> str:
                      "digit of the expanded uncertainty U = "
                      f"{_e(_exact_text(report.measurement_uncertainty))} {_e(form_unit)} "
                      "(GUM JCGM 100:2008, 7.2.6)")
-    w(f'<p class="small">Lengths in {_e(unit)}, rounded to {report.decimals} '
-      f"decimals{form_note}" + (f" (proved numerical uncertainty u \u2264 "
-                                f"{_e(_quoted_uncertainty(u))} {_e(unit)}; "
-                                "rule under Provenance)" if u > 0 else "") + ". "
+    if report.digits is not None:
+        rounding = (f"Lengths in {_e(unit)}, rounded to {report.digits} decimals as asked "
+                    "(<span class='mono'>--digits</span>), not by the uncertainty rule. ")
+    else:
+        rounding = (f"Lengths in {_e(unit)}, rounded to {report.decimals} decimals{form_note}"
+                    + (f" (proved numerical uncertainty u \u2264 "
+                       f"{_e(_quoted_uncertainty(u))} {_e(unit)}; rule under Provenance)"
+                       if u > 0 else "") + ". ")
+    w('<p class="small">' + rounding +
       f"RONt (ISO 12181-1:2011, {ISO_12181_1['RONt'][1]}): r_outer \u2212 r_inner, the width "
       "of the thinnest annulus about the reference centre that holds every point.</p>")
     w("</section>")

@@ -101,7 +101,8 @@ def to_json(report: CircleReport) -> dict:
     ``decision`` is ``null`` without a tolerance.  ``parameters`` (RONt/p/v/q of the points
     as given about each reference, which of them are proved), ``filter`` (the ISO 16610-21
     Gaussian filter and the parameters of the filtered profile) and ``harmonics`` are
-    ``null`` without an evaluation (``circle_report(..., evaluation=...)``).
+    ``null`` without an evaluation (``circle_report(..., evaluation=...)``).  ``meta`` is
+    the report metadata as given (``{}`` without), ``--digits`` changes no value here.
 
     Parameters
     ----------
@@ -136,6 +137,7 @@ def to_json(report: CircleReport) -> dict:
         "exact_input": report.exact_input,
         "indexing": "0-based indices into the points in input order",
         "notes": list(report.notes),
+        "meta": dict(report.meta),
         "dropped_column": report.dropped_column,
         "projection": json_safe(report.projection) if report.projection is not None else None,
         "references": {e.name: _in_input_coordinates(report, _json_entry(e, report))

@@ -23,6 +23,10 @@ def _table(rows) -> list[str]:
 
 
 def _rounding_sentence(report: CircleReport) -> str:
+    if report.digits is not None:
+        return (f"lengths rounded to {report.digits} decimals as asked (--digits), not by the "
+                "uncertainty rule; ties to even (ISO 80000-1:2009, Annex B, rule A); the JSON "
+                "keeps full precision")
     u = report.uncertainty
     form = ("" if report.form_units == report.units else
             f" (RONt in {report.form_units}: {report.form_decimals} decimals)")
@@ -46,6 +50,14 @@ def _units_sentence(report: CircleReport) -> str:
     if report.form_units != report.units:
         text += f"; RONt in {report.form_units}, converted exactly ({UNIT_DEFINITIONS})"
     return text
+
+
+def meta_lines(report: CircleReport) -> list[str]:
+    """The metadata line of the text report (empty without metadata): ``key: value``
+    pairs in the given order."""
+    if not report.meta:
+        return []
+    return ["meta: " + "; ".join(f"{k}: {v}" for k, v in report.meta)]
 
 
 def decision_lines(report: CircleReport) -> list[str]:
@@ -137,7 +149,9 @@ def to_text(report: CircleReport) -> str:
     LSC  (0.0000000000..., 0.0000000000...)  1.0000000000...  0.0000000000...  n/a
     """
     lines = [f"circle: {report.n_points} points from {report.source} "
-             f"(input sha256 {report.input_sha256[:16]}...)", ""]
+             f"(input sha256 {report.input_sha256[:16]}...)"]
+    lines.extend(meta_lines(report))
+    lines.append("")
     unit = report.units
     rows = [("ref", ("centre (x, y)" if report.projection is None else "centre (x, y, z)")
              + f" / {unit}", f"radius (inner / outer) / {unit}",
