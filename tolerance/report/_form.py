@@ -9,7 +9,48 @@ from ._json import _input_sha, json_safe
 __all__ = ["form_report"]
 
 
-def _entry(name, res, feature):
+#: ISO 12780-1:2011 / ISO 12781-1:2011 parameter names, 3.2.x of each
+_PARAMS = {"line": ("STRt", "STRp", "STRv", "STRq"), "plane": ("FLTt", "FLTp", "FLTv", "FLTq")}
+
+
+def form_parameters(name, res, points, feature) -> dict | None:
+    """The peak-to-valley, peak, valley and root-mean-square deviations of ``points``
+    from the reference ``res`` (ISO 12780-1:2011, 3.2.3-3.2.6, STRt/p/v/q; ISO
+    12781-1:2011, 3.2.3-3.2.6, FLTt/p/v/q).
+
+    The local deviation of point ``p_i`` is ``e_i = (p_i - point) . normal - m``,
+    positive along the reported normal: ``m = 0`` about the least-squares line or plane
+    (which holds the centroid), and ``m = (max + min) / 2`` about a minimum-zone result,
+    whose reference is the zone's median line or plane.  Then ``t = p + v``, ``p =
+    max e_i``, ``v = -min e_i``, ``q = sqrt(mean e_i^2)``.  Float64, computed, not proved;
+    the certificate of a certified MZ covers the zone width (its ``straightness`` or
+    ``flatness``), nothing else.  ``None`` for a 3-D line (its deviations are radial
+    distances, no sign) and a zone measured along an axis.
+
+    Examples
+    --------
+    >>> import reference
+    >>> from tolerance.report._form import form_parameters
+    >>> pts = reference.validate_points([["0", "0"], ["1", "0.5"], ["2", "0"], ["3", "0.25"]])
+    >>> form_parameters("MZ", reference.minimum_zone_line(pts), pts, "line")  # e = -1, 1, -1, 0 quarters
+    {'STRt': 0.5, 'STRp': 0.25, 'STRv': 0.25, 'STRq': 0.21650635094610965}
+    """
+    import numpy as np
+
+    normal = getattr(res, "normal", None)
+    if res is None or normal is None or getattr(res, "measured_along", None) or \
+            (feature == "line" and int(points.dim) != 2):
+        return None
+    x = np.asarray(points.values, dtype=float)
+    d = (x - np.asarray(res.point, dtype=float)) @ np.asarray(normal, dtype=float)
+    if name != "LS":
+        d = d - (d.max() + d.min()) / 2
+    peak, valley = float(d.max()), float(-d.min())
+    t, p, v, q = _PARAMS[feature]
+    return {t: peak + valley, p: peak, v: valley, q: float(np.sqrt(np.mean(d * d)))}
+
+
+def _entry(name, res, feature, points):
     """One reference of the report."""
     value_key = "straightness" if feature == "line" else "flatness"
     axis_key = "direction" if feature == "line" else "normal"
@@ -23,6 +64,9 @@ def _entry(name, res, feature):
     if feature == "line" and res.normal is not None:
         e["normal"] = [float(c) for c in res.normal]
     e[value_key] = float(res.form_error)
+    params = form_parameters(name, res, points, feature)
+    if params is not None:
+        e["parameters"] = params
     if name != "LS":
         e["contacts"] = [int(i) for i in res.contacts]
         if res.measured_along:
@@ -40,7 +84,9 @@ def form_report(feature, points, results, notes=(), raw=None) -> dict:
     --json`` and ``tolerance plane --json`` print).
 
     A pure function of the points and the results: no solver, no verifier, no I/O.  Floats
-    at full precision; contacts are 0-based indices into the points in input order.
+    at full precision; contacts are 0-based indices into the points in input order.  An
+    entry of a 2-D line or a plane also has ``parameters``: STRt/p/v/q or FLTt/p/v/q
+    (:func:`form_parameters`; computed, not proved).
 
     Parameters
     ----------
@@ -82,6 +128,6 @@ def form_report(feature, points, results, notes=(), raw=None) -> dict:
         "exact_input": "decimal text" if points.text is not None else "binary floats",
         "indexing": "0-based indices into the points in input order",
         "notes": list(notes),
-        "references": {name: _entry(name, res, feature) for name, res in results.items()},
+        "references": {name: _entry(name, res, feature, points) for name, res in results.items()},
         "library": {"name": "tolerance", "version": __version__},
     })

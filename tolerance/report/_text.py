@@ -237,6 +237,17 @@ def format_form_report(report: dict) -> str:
                      e.get("verdict") or "n/a"))
     lines.extend(_table(rows))
     lines.append("")
+    params = [(n, e["parameters"]) for n, e in refs.items() if e.get("parameters")]
+    if params:
+        names = list(params[0][1])
+        std = "ISO 12780-1:2011" if feature == "line" else "ISO 12781-1:2011"
+        lines.append(f"{'/'.join(names)} ({std}, 3.2; about each reference, positive along "
+                     "its normal; computed, not proved):")
+        rows_p = [("ref",) + tuple(names)] + [
+            (n,) + tuple(_fixed_or_sci(p[k], d) for k in names) for n, p in params]
+        widths = [max(len(r[i]) for r in rows_p) for i in range(5)]
+        lines.extend("  " + "  ".join(r[i].ljust(widths[i]) if i == 0 else r[i].rjust(widths[i])
+                                      for i in range(5)) for r in rows_p)
     cont = [f"{n} {e['contacts']}" for n, e in refs.items() if e["evaluated"] and n != "LS"]
     if cont:
         lines.append("contacts (0-based, input order): " + "; ".join(cont))
