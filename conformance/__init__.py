@@ -10,7 +10,7 @@ last digit)
 ISO 10360-6 performance values against maximum permissible errors
     grade_feature, CaseGrade, ParameterGrade, parse_mpe, PARAMETERS
 Generated cases with known answers (circle, line, plane, sphere; LS and MZ; MC of circle
-and sphere; LS cylinders)
+and sphere; LS cylinders and cones)
     generate, GeneratedCase, GEN_ELEMENTS, CRITERIA, FAMILIES, MAX_N, min_points,
     MC_ELEMENTS, MC_FAMILIES, CYLINDER_FAMILIES
 Suites on disk (NIST .ds/.fit, CSV, JSON, SHA-256 manifest) and grading on them

@@ -126,6 +126,11 @@ def _mz_round_feature(rng, element, family, p):
     return text, ref
 
 
+def _cone_half_angle(rng) -> float:
+    """A cone's half-angle in degrees, three significant digits, in [2, 35]."""
+    return float(f"{rng.uniform(2.0, 35.0):.3g}")
+
+
 def _random_rotation(rng):
     q, r = np.linalg.qr(rng.normal(size=(3, 3)))
     q *= np.sign(np.diag(r))
@@ -343,6 +348,25 @@ def _cross(a, b):
     return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
+def _axial_terms(mp, pts, c, a):
+    """The frame ``(e1, e2)`` across the unit axis ``a`` through ``c`` and per point ``(h,
+    rho, u . e1, u . e2)``: its height along the axis, distance from it and unit direction
+    ``u`` away from it."""
+    seed = [mp.mpf(1), 0, 0] if abs(a[0]) < 0.9 else [0, mp.mpf(1), 0]
+    e1 = _unit(mp, _cross(a, seed))
+    e2 = _cross(a, e1)
+    out = []
+    for p in pts:
+        w = [p[i] - c[i] for i in range(3)]
+        t = mp.fsum(w[i] * a[i] for i in range(3))
+        q = [w[i] - t * a[i] for i in range(3)]
+        rho = mp.sqrt(mp.fsum(x * x for x in q))
+        u = [x / rho for x in q]
+        out.append((t, rho, mp.fsum(u[i] * e1[i] for i in range(3)),
+                    mp.fsum(u[i] * e2[i] for i in range(3))))
+    return e1, e2, out
+
+
 def _ls_cylinder(mp, pts, start):
     """Gauss-Newton for the orthogonal-distance cylinder (ISO 10360-6 / NIST): at each step
     the frame ``(e1, e2, a)`` of the current axis; the distance ``d = |q| - r`` of a point
@@ -353,18 +377,9 @@ def _ls_cylinder(mp, pts, start):
     c, a, r = list(start[0]), _unit(mp, list(start[2])), start[1]
     step = mp.inf
     for _ in range(80):
-        seed = [mp.mpf(1), 0, 0] if abs(a[0]) < 0.9 else [0, mp.mpf(1), 0]
-        e1 = _unit(mp, _cross(a, seed))
-        e2 = _cross(a, e1)
+        e1, e2, terms = _axial_terms(mp, pts, c, a)
         rows, res = [], []
-        for p in pts:
-            w = [p[i] - c[i] for i in range(3)]
-            t = mp.fsum(w[i] * a[i] for i in range(3))
-            q = [w[i] - t * a[i] for i in range(3)]
-            rho = mp.sqrt(mp.fsum(x * x for x in q))
-            u = [x / rho for x in q]
-            ue1 = mp.fsum(u[i] * e1[i] for i in range(3))
-            ue2 = mp.fsum(u[i] * e2[i] for i in range(3))
+        for t, rho, ue1, ue2 in terms:
             rows.append([-ue1, -ue2, -t * ue1, -t * ue2, -1])
             res.append(rho - r)
         J = mp.matrix(rows)
@@ -379,6 +394,45 @@ def _ls_cylinder(mp, pts, start):
     w = [start[0][i] - c[i] for i in range(3)]
     t = mp.fsum(w[i] * a[i] for i in range(3))
     return [c[i] + t * a[i] for i in range(3)], a, r, step
+
+
+def _ls_cone(mp, pts, start):
+    """Gauss-Newton for the orthogonal-distance cone (ISO 10360-6 / NIST): residual ``e =
+    rho cos(psi) - h sin(psi) - s`` of a point with ``w = p - c``, ``h = w . a``, ``q = w -
+    h a``, ``rho = |q|``, ``u = q / rho``; its derivatives in the frame ``(e1, e2, a)`` are
+    ``-cos(psi) u . e_k`` (axis point moved along ``e_k``), ``-g u . e_k`` with ``g = h
+    cos(psi) + rho sin(psi)`` (axis tilted towards ``e_k`` about ``c``), ``-g`` (``psi``)
+    and ``-1`` (``s``).  Returns NIST's form: (the points' centroid projected onto the
+    axis, direction, ``s`` there, ``psi``, last step)."""
+    c, a, psi, s = list(start[0]), _unit(mp, list(start[1])), start[2], start[3]
+    step = mp.inf
+    for _ in range(80):
+        e1, e2, terms = _axial_terms(mp, pts, c, a)
+        cp, sp = mp.cos(psi), mp.sin(psi)
+        rows, res = [], []
+        for h, rho, ue1, ue2 in terms:
+            g = h * cp + rho * sp
+            rows.append([-cp * ue1, -cp * ue2, -g * ue1, -g * ue2, -g, -1])
+            res.append(rho * cp - h * sp - s)
+        J = mp.matrix(rows)
+        dx = mp.lu_solve(J.T * J, -(J.T * mp.matrix(res)))
+        c = [c[i] + dx[0] * e1[i] + dx[1] * e2[i] for i in range(3)]
+        a = _unit(mp, [a[i] + dx[2] * e1[i] + dx[3] * e2[i] for i in range(3)])
+        psi += dx[4]
+        s += dx[5]
+        step = mp.sqrt(mp.fsum(dx[i] ** 2 for i in range(6)))
+        if step < mp.mpf(10) ** (-_DPS + 5) * (abs(s) + 1):
+            break
+    c, s = _cone_canonical(mp, pts, c, a, psi, s)
+    return c, a, s, psi, step
+
+
+def _cone_canonical(mp, pts, c, a, psi, s):
+    """The axis point moved to the centroid's projection, ``s`` with it (``+ t sin psi``)."""
+    n = len(pts)
+    m = [mp.fsum(p[i] for p in pts) / n for i in range(3)]
+    t = mp.fsum((m[i] - c[i]) * a[i] for i in range(3))
+    return [c[i] + t * a[i] for i in range(3)], s + t * mp.sin(psi)
 
 
 def construct_ls(rng, element, family, p):
@@ -416,6 +470,27 @@ def _construct_ls(mp, rng, element, family, p):
             feet.append([c[i] + mp.mpf(R.numerator) / R.denominator * u[i] for i in range(3)])
             normals.append(u)
             J.append([1] + u)
+    elif element == "cone":
+        # foot points c + h a + rho(h) u on the cone of half-angle psi whose radius at c is
+        # R, the outward normal cos(psi) u - sin(psi) a; the residuals' Jacobian has the
+        # columns 1 (s), g (psi), cos th, sin th (axis point moved across the axis), g cos th,
+        # g sin th (axis tilted about c), g = h cos(psi) + rho sin(psi)
+        frame = [[mp.mpf(float(x)) for x in row] for row in _random_rotation(rng).T]
+        e1, e2, axis = frame
+        Rm = mp.mpf(R.numerator) / R.denominator
+        psi = mp.radians(mp.mpf(float(_cone_half_angle(rng))))
+        cp, sp = mp.cos(psi), mp.sin(psi)
+        length = float(L) * (0.05 if family == "near-degenerate" else 0.5)
+        th0 = rng.uniform(0, 2 * math.pi)
+        for k in range(n):
+            hh = mp.mpf(rng.uniform(-0.5, 0.5) * length)
+            th = th0 + rng.uniform(0, span)
+            rho = Rm + hh * sp / cp
+            u = [mp.cos(th) * e1[i] + mp.sin(th) * e2[i] for i in range(3)]
+            feet.append([c[i] + hh * axis[i] + rho * u[i] for i in range(3)])
+            normals.append([cp * u[i] - sp * axis[i] for i in range(3)])
+            g = hh * cp + rho * sp
+            J.append([1, g, mp.cos(th), mp.sin(th), g * mp.cos(th), g * mp.sin(th)])
     elif element == "cylinder":
         frame = [[mp.mpf(float(x)) for x in row] for row in _random_rotation(rng).T]
         e1, e2, axis = frame
@@ -461,13 +536,25 @@ def _construct_ls(mp, rng, element, family, p):
     text = [_text(q) for q in rounded]
     mp_pts = [[mp.mpf(q.numerator) / q.denominator for q in row] for row in rounded]
     Rm = mp.mpf(R.numerator) / R.denominator
-    if element == "cylinder":
+    if element == "cone":
+        cc, d, r, half, step = _ls_cone(mp, mp_pts, (c, axis, psi, Rm * cp))
+    elif element == "cylinder":
         cc, d, r, step = _ls_reference(mp, element, mp_pts, (c, Rm, axis))
     else:
         cc, d, r, step = _ls_reference(mp, element, mp_pts, (c, Rm))
     constructed = {"center": tuple(_mp_text(mp, x) for x in c)}
     ref = {"center": tuple(_mp_text(mp, x) for x in cc)}
-    if element == "cylinder":
+    if element == "cone":  # NIST's form: axis point, direction, distance, apex angle
+        ideal_mp = [[mp.mpf(x) for x in q] for q in ideal]
+        c0, s0 = _cone_canonical(mp, ideal_mp, c, axis, psi, Rm * cp)
+        constructed = {"center": tuple(_mp_text(mp, x) for x in c0),
+                       "direction": tuple(_mp_text(mp, x) for x in axis),
+                       "distance": _mp_text(mp, s0),
+                       "apex_angle": _mp_text(mp, 2 * mp.degrees(psi))}
+        ref = {"center": tuple(_mp_text(mp, x) for x in cc),
+               "direction": tuple(_mp_text(mp, x) for x in d),
+               "distance": _mp_text(mp, r), "apex_angle": _mp_text(mp, 2 * mp.degrees(half))}
+    elif element == "cylinder":
         constructed["direction"] = tuple(_mp_text(mp, x) for x in axis)
         ref["direction"] = tuple(_mp_text(mp, x) for x in d)
         constructed["radius"] = _mp_text(mp, Rm)
@@ -482,7 +569,7 @@ def _construct_ls(mp, rng, element, family, p):
     from ._catalog import half_unit
 
     def u(t):  # the printed digits' half unit plus the last Gauss-Newton step
-        return float(half_unit(t)) + float(step)
+        return float(half_unit(t)) + float(step) * (1.0 if element != "cone" else 360 / math.pi)
 
     unc = {k: ([u(t) for t in v] if isinstance(v, tuple) else u(v)) for k, v in ref.items()}
     scale = float(L) + float(mp.sqrt(mp.fsum(x * x for x in c)))

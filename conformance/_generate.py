@@ -1,5 +1,5 @@
 """Test data with known answers, deterministic from a seed, for the elements with exact
-solvers (circle, line, plane, sphere), and least-squares cylinders.
+solvers (circle, line, plane, sphere), and least-squares cylinders and cones.
 
 Least squares by construction (the null-space method of ISO 10360-6 / Forbes): points are
 placed at signed distances ``e`` from a chosen feature with ``J^T e = 0`` (``J`` the
@@ -34,8 +34,8 @@ __all__ = ["GeneratedCase", "generate", "GEN_ELEMENTS", "CRITERIA", "FAMILIES", 
            "min_points", "MC_ELEMENTS", "MC_FAMILIES", "CYLINDER_FAMILIES"]
 
 _ZONE_ELEMENTS = ("circle", "line", "plane", "sphere")
-#: every generated element (cylinder: LS only, families :data:`CYLINDER_FAMILIES`)
-GEN_ELEMENTS = _ZONE_ELEMENTS + ("cylinder",)
+#: every generated element (cylinder and cone: LS only, families :data:`CYLINDER_FAMILIES`)
+GEN_ELEMENTS = _ZONE_ELEMENTS + ("cylinder", "cone")
 CRITERIA = ("LS", "MZ", "MC")
 #: the LS and MZ families of circle, line, plane and sphere, and the elements each applies to
 FAMILIES = {
@@ -48,8 +48,8 @@ FAMILIES = {
     "outliers": _ZONE_ELEMENTS,
     "near-degenerate": _ZONE_ELEMENTS,
 }
-#: the families of LS cylinders (partial-arc: angular sectors; near-degenerate: an axial
-#: length 1/20 of the diameter)
+#: the families of LS cylinders and cones (partial-arc: angular sectors; near-degenerate: an
+#: axial length 1/20 of the diameter)
 CYLINDER_FAMILIES = ("full", "partial-arc", "n-sweep", "form", "offset", "outliers",
                      "near-degenerate")
 #: the elements and families of the minimum circumscribed (MC) criterion
@@ -61,11 +61,12 @@ MAX_N = 100_000
 ARCS = (180, 90, 30)
 _MIN_N = {("circle", "LS"): 4, ("line", "LS"): 3, ("plane", "LS"): 4, ("sphere", "LS"): 5,
           ("circle", "MZ"): 4, ("line", "MZ"): 3, ("plane", "MZ"): 4, ("sphere", "MZ"): 5,
-          ("circle", "MC"): 3, ("sphere", "MC"): 4, ("cylinder", "LS"): 6}
+          ("circle", "MC"): 3, ("sphere", "MC"): 4, ("cylinder", "LS"): 6,
+          ("cone", "LS"): 7}
 # the random stream of a case is keyed by these codes: names added later go at the end so
 # that the cases of the earlier ones stay as they were
 _CODES = {name: k for k, name in enumerate(_ZONE_ELEMENTS + ("LS", "MZ") + tuple(FAMILIES)
-                                           + ("MC", "cylinder"))}
+                                           + ("MC", "cylinder", "cone"))}
 
 
 def min_points(element: str, criterion: str) -> int:
@@ -103,7 +104,8 @@ class GeneratedCase:
         construction; for LS the half unit of the 25 significant digits printed plus the
         40-digit Gauss-Newton step bound.
     size : float
-        Diameter (circle, sphere) or extent of the data (line, plane).
+        Diameter (circle, sphere; cylinder; a cone at its axis point) or extent of the data
+        (line, plane).
     parameters : Mapping
         Seed, index, n, arc span, form ratio, offset ratio, data decimals and, for LS,
         ``report_decimals`` (the digits a float64 program is expected to get right).
@@ -142,9 +144,9 @@ def _check(element, criterion, family, count, seed, n):
         if value not in allowed:
             raise InvalidInputError(f"{name} must be one of {', '.join(sorted(allowed))}; "
                                     f"got {value!r}")
-    if element == "cylinder":
+    if element in ("cylinder", "cone"):
         if criterion != "LS" or family not in CYLINDER_FAMILIES:
-            raise InvalidInputError(f"cylinder cases are LS with the families "
+            raise InvalidInputError(f"{element} cases are LS with the families "
                                     f"{', '.join(sorted(CYLINDER_FAMILIES))}; got "
                                     f"{criterion!r} {family!r}")
     elif element not in FAMILIES[family]:
@@ -212,9 +214,12 @@ def generate(element: str, criterion: str, family: str, count: int, seed: int, *
 
     Parameters
     ----------
-    element : {"circle", "line", "plane", "sphere", "cylinder"}
-        Cylinder: LS only (the null-space method on the five parameters of an axis and a
-        radius), families :data:`CYLINDER_FAMILIES`.
+    element : {"circle", "line", "plane", "sphere", "cylinder", "cone"}
+        Cylinder and cone: LS only (the null-space method on the five parameters of an axis
+        and a radius, the six of an axis, a half-angle and a distance), families
+        :data:`CYLINDER_FAMILIES`; a cone's reference is NIST's form (``center``: the
+        centroid projected onto the axis, ``direction`` the way it widens, ``distance``
+        from that point to the surface, ``apex_angle`` the full angle in degrees).
     criterion : {"LS", "MZ", "MC"}
         Least squares (ISO 10360-6 Gaussian), minimum zone (Chebyshev) or minimum
         circumscribed (circle and sphere; families :data:`MC_FAMILIES`: contacts exactly on

@@ -67,12 +67,13 @@ def _provenance(doc: dict) -> str:
     return _e("; ".join(bits))
 
 
-_NEEDS = {"position": "center", "orientation": "direction", "size": "radius", "form": "form"}
+_NEEDS = {"position": ("center",), "orientation": ("direction",),
+          "size": ("radius", "distance"), "angle": ("apex_angle",), "form": ("form",)}
 
 
 def _params_of(docs) -> list:
     """The performance values the cases' references can grade, in report order."""
-    return [p for p in PARAMETERS if any(_NEEDS[p] in d["reference"] for d in docs)]
+    return [p for p in PARAMETERS if any(k in d["reference"] for d in docs for k in _NEEDS[p])]
 
 
 _AXES = (("n", "n (points)", True), ("offset_ratio", "offset / size", True),

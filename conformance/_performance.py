@@ -15,10 +15,11 @@ from ._grade import digits, printed
 __all__ = ["PARAMETERS", "ParameterGrade", "CaseGrade", "grade_feature", "parse_mpe",
            "DEFAULT_MPE_RELATIVE"]
 
-#: the graded parameters, in report order (ISO 10360-6 performance values)
-PARAMETERS = ("position", "orientation", "size", "form")
+#: the graded parameters, in report order (ISO 10360-6 performance values; angle: a cone's
+#: apex angle)
+PARAMETERS = ("position", "orientation", "size", "angle", "form")
 #: MPE used for a parameter the user gave none for: this fraction of the case's size for
-#: position, size and form, and this many radians for orientation
+#: position, size and form, and this many radians for orientation and angle
 DEFAULT_MPE_RELATIVE = 1e-9
 
 
@@ -89,7 +90,7 @@ def parse_mpe(text) -> dict:
     >>> parse_mpe("shape=1")
     Traceback (most recent call last):
     ...
-    reference._errors.InvalidInputError: --mpe: unknown parameter 'shape'; the parameters are form, orientation, position, size
+    reference._errors.InvalidInputError: --mpe: unknown parameter 'shape'; the parameters are angle, form, orientation, position, size
     """
     out = {}
     for item in str(text).split(","):
@@ -115,6 +116,9 @@ def parse_mpe(text) -> dict:
     if not out:
         raise InvalidInputError("--mpe: no value given")
     return out
+
+
+_KEYS = ("center", "direction", "radius", "distance", "apex_angle", "form")
 
 
 def _result_number(v) -> tuple[float, float]:
@@ -173,9 +177,14 @@ def grade_feature(case_id: str, element: str, reference: Mapping, result: Mappin
     Parameters
     ----------
     case_id : str
-    element : {"circle", "cylinder", "line", "plane", "sphere"}
+    element : {"circle", "cone", "cylinder", "line", "plane", "sphere"}
         A cylinder is graded as its axis (a line in space: position, orientation) and its
-        radius (size).
+        radius (size).  A cone (NIST's form: ``center`` a point on the axis, ``direction``
+        the way it widens, ``distance`` from that point to the surface, ``apex_angle`` the
+        full angle in degrees) as its axis (orientation signed: a reversed axis is another
+        cone), its apex angle (angle, in radians) and its distance (size) taken at the
+        reference point's projection on the tested axis (``s + t sin(psi)`` for a move by
+        ``t`` along it), so that the test may report any point of its axis.
     reference, result : Mapping
         Feature parameters as above.
     size : float
@@ -205,9 +214,9 @@ def grade_feature(case_id: str, element: str, reference: Mapping, result: Mappin
     >>> g.parameters["size"].passed, round(g.parameters["size"].excess, 12), g.passed
     (False, 4.5e-07, False)
     """
-    if element not in ("circle", "cylinder", "line", "plane", "sphere"):
-        raise InvalidInputError(f"element must be one of circle, cylinder, line, plane, "
-                                f"sphere; got {element!r}")
+    if element not in ("circle", "cone", "cylinder", "line", "plane", "sphere"):
+        raise InvalidInputError(f"element must be one of circle, cone, cylinder, line, "
+                                f"plane, sphere; got {element!r}")
     unc = dict(uncertainty or {})
     mpe = dict(mpe or {})
     out = {}
@@ -223,20 +232,21 @@ def grade_feature(case_id: str, element: str, reference: Mapping, result: Mappin
         return float(d), float(u) if u is not None else float(half_unit(d))
 
     def add(name, value, allowance, scale):
-        limit = mpe.get(name, DEFAULT_MPE_RELATIVE * (1.0 if name == "orientation" else size))
+        limit = mpe.get(name, DEFAULT_MPE_RELATIVE * (1.0 if name in ("orientation", "angle")
+                                                      else size))
         excess = max(0.0, value - allowance)
         out[name] = ParameterGrade(name, value, allowance, excess, limit, excess <= limit,
                                    digits(value, scale))
 
-    missing = [k for k in reference if k in ("center", "direction", "radius", "form")
-               and result.get(k) in (None, "", [])]
+    missing = [k for k in reference if k in _KEYS and result.get(k) in (None, "", [])]
     angle_allow = 0.0
     if "direction" in reference and "direction" not in missing:
         dr, ur = ref_vec("direction")
         dt, ht = _vec(result["direction"], "direction")
         if _norm(dt) == 0:
             raise InvalidInputError(f"case {case_id}: the result's direction is zero")
-        cos = abs(sum(a * b for a, b in zip(dr, dt))) / (_norm(dr) * _norm(dt))
+        cos = sum(a * b for a, b in zip(dr, dt)) / (_norm(dr) * _norm(dt))
+        cos = cos if element == "cone" else abs(cos)
         if len(dt) != len(dr):
             raise InvalidInputError(f"case {case_id}: direction has {len(dt)} components; "
                                     f"the reference has {len(dr)}")
@@ -257,11 +267,33 @@ def grade_feature(case_id: str, element: str, reference: Mapping, result: Mappin
         elif "direction" in reference and "direction" not in missing:
             dt, _ = _vec(result["direction"], "direction")
             nt = _norm(dt)
-            if element in ("line", "cylinder"):  # c_ref - c_test across the tested axis
+            if element in ("line", "cylinder", "cone"):  # c_ref - c_test across the test axis
                 value = _cross_norm(diff, dt) / nt
             else:  # plane: along its normal
                 value = abs(sum(a * b for a, b in zip(diff, dt))) / nt
             add("position", value, allowance + _norm(diff) * angle_allow, size)
+    if element == "cone" and "distance" in reference and "distance" not in missing:
+        sr, us = ref_num("distance")
+        st, hs = _result_number(result["distance"])
+        ar, ua = ref_num("apex_angle")
+        at, ha = (_result_number(result["apex_angle"]) if "apex_angle" not in missing
+                  else (ar, ua))
+        sin_t = abs(math.sin(math.radians(at) / 2))
+        shift = h_shift = 0.0
+        if "center" in reference and "center" not in missing and "direction" not in missing:
+            cr, ur = ref_vec("center")
+            ct, ht = _vec(result["center"], "center")
+            dt, _ = _vec(result["direction"], "direction")
+            diff = [a - b for a, b in zip(cr, ct)]
+            shift = sum(a * b for a, b in zip(diff, dt)) / _norm(dt)  # t along the axis
+            h_shift = _norm(ur) + _norm(ht) + _norm(diff) * angle_allow
+        value = abs(st + shift * math.sin(math.radians(at) / 2) - sr)
+        add("size", value, us + hs + sin_t * h_shift + abs(shift) * math.radians(ha) / 2,
+            size)
+    if element == "cone" and "apex_angle" in reference and "apex_angle" not in missing:
+        ar, ua = ref_num("apex_angle")
+        at, ha = _result_number(result["apex_angle"])
+        add("angle", math.radians(abs(at - ar)), math.radians(ua + ha), 1.0)
     for name in ("radius", "form"):
         if name in reference and name not in missing:
             r, u = ref_num(name)

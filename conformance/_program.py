@@ -27,9 +27,9 @@ __all__ = ["ProgramRun", "run_program", "parse_program_output", "PLACEHOLDERS",
 PLACEHOLDERS = ("{input}", "{output}", "{element}", "{criterion}", "{id}")
 #: bytes of a program's answer that are read; a longer answer is a failure
 OUTPUT_LIMIT = 1 << 20
-_RESULT_KEYS = ("center", "direction", "radius", "form")
+_RESULT_KEYS = ("center", "direction", "radius", "form", "distance", "apex_angle")
 _CSV_COLUMNS = ("center_x", "center_y", "center_z", "direction_x", "direction_y",
-                "direction_z", "radius", "form")
+                "direction_z", "radius", "form", "distance", "apex_angle")
 
 
 @dataclass(frozen=True)
@@ -70,8 +70,10 @@ def parse_program_output(text: str) -> dict:
     """A program's answer for one case: JSON or CSV, values kept as the text printed.
 
     JSON: an object with any of ``center`` (list), ``direction`` (list), ``radius``,
+    ``distance``, ``apex_angle`` (a cone's, NIST's form),
     ``form``.  CSV: a header of any of ``center_x, center_y, center_z, direction_x,
-    direction_y, direction_z, radius, form`` (an ``id`` column is ignored), then one row.
+    direction_y, direction_z, radius, form, distance, apex_angle`` (an ``id`` column is
+    ignored), then one row.
 
     Raises
     ------
@@ -123,7 +125,7 @@ def parse_program_output(text: str) -> dict:
             vals = [row[f"{k}_{a}"] for a in "xyz" if row.get(f"{k}_{a}")]
             if vals:
                 out[k] = vals
-        for k in ("radius", "form"):
+        for k in ("radius", "form", "distance", "apex_angle"):
             if row.get(k):
                 out[k] = row[k]
     if not out:

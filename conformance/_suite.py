@@ -21,13 +21,14 @@ __all__ = ["SUITE_SCHEMA", "suite_files", "write_suite", "read_suite", "read_res
 SUITE_SCHEMA = "tolerance.conformance-suite/1"
 #: columns of a results CSV (``id`` first; absent or empty cells are not graded)
 RESULT_COLUMNS = ("id", "center_x", "center_y", "center_z", "direction_x", "direction_y",
-                  "direction_z", "radius", "form")
+                  "direction_z", "radius", "form", "distance", "apex_angle")
 _AXES = "xyz"
 
 
 def _fit_lines(case: GeneratedCase) -> list[str]:
     """NIST ``.fit`` layout: circle centre(3) normal(3) diameter; sphere centre(3)
-    diameter; line point(3) direction(3); plane point(3) normal(3); MZ adds the width."""
+    diameter; line point(3) direction(3); plane point(3) normal(3); cone point(3)
+    direction(3) distance apex angle (degrees); MZ adds the width."""
     ref = case.reference
     c = list(ref["center"]) + (["0"] if case.dim == 2 else [])
     lines = c
@@ -38,6 +39,8 @@ def _fit_lines(case: GeneratedCase) -> list[str]:
     if "radius" in ref:
         from decimal import Decimal
         lines.append(str(2 * Decimal(ref["radius"])))
+    if case.element == "cone":
+        lines += [ref["distance"], ref["apex_angle"]]
     if case.criterion == "MZ":
         lines.append(ref["form"])
     return lines
@@ -163,7 +166,7 @@ def read_results(path) -> dict[str, dict]:
             vals = [v.strip() for v in vals if v not in (None, "") and v.strip()]
             if vals:
                 res[name] = vals
-        for name in ("radius", "form"):
+        for name in ("radius", "form", "distance", "apex_angle"):
             if row.get(name) not in (None, "") and row[name].strip():
                 res[name] = row[name].strip()
         if row["id"] in out:

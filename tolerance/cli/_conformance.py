@@ -14,19 +14,21 @@ __all__ = ["register"]
 
 _HELP = """\
 generate: write COUNT cases with known answers (exact minimum-zone and, for circles and
-spheres, minimum-circumscribed constructions, or least-squares data (also of cylinders) by the null-space method with references recomputed in 40-digit
-arithmetic) into the new or empty folder --out: NIST .ds/.fit, CSV, JSON per case, and
-manifest.json with the SHA-256 of every file.  Deterministic from --seed.
+spheres, minimum-circumscribed constructions, or least-squares data (also of cylinders
+and cones) by the null-space method with references recomputed in 40-digit arithmetic)
+into the new or empty folder --out: NIST .ds/.fit, CSV, JSON per case, and manifest.json
+with the SHA-256 of every file.  Deterministic from --seed.
 
 grade: grade programs on a suite: their results files (--results FILE.csv or .json), or
 the programs themselves (--program 'CMD {input} {output}': run once per case, the case's
 points in {input} (CSV x,y[,z]), its answer read from {output} or its standard output as
 JSON or CSV; --timeout seconds per case; a crash, timeout or unreadable answer fails that
 case).  Both options may be repeated.  ISO 10360-6 performance values (position,
-orientation, size, form), rounding-aware (a value printed with k decimals is allowed half a
-unit of its last digit), against --mpe (default 1e-9 of each case's size; orientation in
-radians).  --html FILE writes the conformance report, --json-report FILE the same report
-as JSON (schema tolerance.conformance/1); an existing file only with --force.
+orientation, size, angle (a cone's apex angle), form), rounding-aware (a value printed
+with k decimals is allowed half a unit of its last digit), against --mpe (default 1e-9 of
+each case's size; orientation and angle in radians).  --html FILE writes the conformance
+report, --json-report FILE the same report as JSON (schema tolerance.conformance/1); an
+existing file only with --force.
 
 selfcheck: recompute every minimum-zone and minimum-circumscribed reference of a suite by
 our exact solvers (verdict of the verifier) and by a second route, convex programs in cvxpy
@@ -118,9 +120,9 @@ def _generate(args) -> int:
                              min_points, write_suite)
     from .. import __version__
 
-    if args.element == "cylinder":
+    if args.element in ("cylinder", "cone"):
         if args.criterion != "LS" or args.family not in CYLINDER_FAMILIES:
-            args._parser.error(f"--element cylinder is LS only, with the families "
+            args._parser.error(f"--element {args.element} is LS only, with the families "
                                f"{', '.join(CYLINDER_FAMILIES)}")
     elif args.element not in FAMILIES[args.family]:
         args._parser.error(f"--family {args.family} applies to "

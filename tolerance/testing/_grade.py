@@ -28,7 +28,7 @@ _ALIASES = {
 _DEFAULT_REL = 1e-9
 #: the reference values each graded parameter needs
 _NEEDS = {"position": ("center", "direction"), "orientation": ("direction", "angle"),
-          "size": ("radius", "semi_axes"), "form": ("form",)}
+          "size": ("radius", "semi_axes"), "angle": ("apex_angle",), "form": ("form",)}
 
 
 def _exact(v):
@@ -88,8 +88,9 @@ def _mpe(case, mpe, rel):
         out = conformance.parse_mpe(",".join(f"{k}={v!r}" for k, v in raw.items()))
     else:
         out = conformance.parse_mpe(repr(float(raw)))
-    if rel is not None:  # orientation is already relative (radians)
-        out = {k: v * (1.0 if k == "orientation" else case.size) for k, v in out.items()}
+    if rel is not None:  # orientation and angle are already relative (radians)
+        out = {k: v * (1.0 if k in ("orientation", "angle") else case.size)
+               for k, v in out.items()}
     return out
 
 
