@@ -423,7 +423,6 @@ def _verify_mcc(cert: Certificate, ps: PointSet) -> Verification:
     lower = mec_exact_lower([ps.exact(i) for i in support])
     details = {"points_decided_exactly": ext.n_exact, "support": list(support)}
     upper = r
-    gap = upper - lower
     if gap_closed(upper, lower, slack):
         return Verification(Verdict.CERTIFIED,
                             f"circle holds all {ps.n} points; its {len(support)} support points "

@@ -67,8 +67,8 @@ from reference.exact.points import PointSet
 from reference.verifier.certificate import (Certificate, register_verifier, Verdict,
                                             Verification)
 from reference.verifier.cylinder_lp import lp_cell_lower, read_lp
-from reference.verifier.circle import (distinct_indices, mec_exact_lower, mzc_lower_bound,
-                                       slack_of)
+from reference.verifier.circle import (closing_target, distinct_indices, gap_closed,
+                                       mec_exact_lower, mzc_lower_bound, slack_of)
 from reference.verifier.flat_claims import (check_index, check_indices, claim_field,
                                             claim_number, claim_numbers)
 
@@ -417,9 +417,7 @@ def _too_far(C, R):
 def _bracket(kind, ps, C, cells, lower_of, upper, value_name, details):
     D = ps.extent()
     slack = slack_of(D, upper)
-    target = upper - slack
-    while upper - target > slack:  # a cell worth target closes the bracket in floats
-        target = math.nextafter(target, math.inf)
+    target = closing_target(upper, slack)  # a cell worth target closes the bracket
     lower = math.inf
     weakest = None
     exact = 0
@@ -435,7 +433,7 @@ def _bracket(kind, ps, C, cells, lower_of, upper, value_name, details):
     lower = max(lower, 0.0)
     details = {**details, "cells": len(cells), "weakest_cell": list(weakest or ()),
                "candidates_exact": exact}
-    if upper - lower <= slack:
+    if gap_closed(upper, lower, slack):
         return Verification(Verdict.CERTIFIED,
                             f"the bracket is closed: {value_name} {upper!r} (gap "
                             f"{upper - lower:.3g} <= slack {slack:.3g}, {len(cells)} cells)",
