@@ -81,8 +81,9 @@ _AXES = (("n", "n (points)", True), ("offset_ratio", "offset / size", True),
 
 
 def _worst_relative(g, size):
-    vals = [pg.value / size for pg in g.parameters.values() if pg.name != "orientation"]
-    vals += [pg.value for pg in g.parameters.values() if pg.name == "orientation"]
+    rad = ("orientation", "angle")  # radians already
+    vals = [pg.value / size for pg in g.parameters.values() if pg.name not in rad]
+    vals += [pg.value for pg in g.parameters.values() if pg.name in rad]
     return max(vals) if vals else None
 
 
@@ -125,8 +126,9 @@ def _plots(rep, docs) -> str:
     if not out:
         return ""
     return ('<div class="plots"><p class="note">Largest error of each case relative to its '
-            "size (orientation: radians), log scale, against the family parameters that vary; "
-            "red: failed; on the top edge: nothing graded.</p>" + "".join(out) + "</div>")
+            "size (orientation, angle: radians), log scale, against the family parameters "
+            "that vary; red: failed; on the top edge: nothing graded.</p>" + "".join(out)
+            + "</div>")
 
 
 def _anchor(label_index: int, case_id: str) -> str:
@@ -189,9 +191,10 @@ def render_html(reports, *, suite: str, suite_sha256: str, data_href: str = "") 
            f"<title>{REPORT_TITLE}: {_e(suite)}</title><style>{_CSS}</style></head><body>",
            f"<h1>{REPORT_TITLE}</h1>",
            '<p class="note">Performance values per ISO 10360-6 (position, orientation, '
-           "size, form), graded rounding-aware: a value printed with k decimals is allowed "
-           "half a unit of its last digit, the reference its own uncertainty; a program "
-           "passes a parameter when its excess over that allowance is at most the MPE.</p>",
+           "size, a cone's apex angle, form), graded rounding-aware: a value printed with k "
+           "decimals is allowed half a unit of its last digit, the reference its own "
+           "uncertainty; a program passes a parameter when its excess over that allowance is "
+           "at most the MPE.</p>",
            "<h2>Suite</h2><dl>", f"<dt>folder</dt><dd><code>{_e(suite)}</code></dd>",
            f"<dt>manifest SHA-256</dt><dd><code>{_e(suite_sha256)}</code></dd>",
            f"<dt>cases</dt><dd>{len(docs)} ({_e(', '.join(elements))})</dd>"]

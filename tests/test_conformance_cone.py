@@ -114,9 +114,12 @@ def test_cone_suite_layout_and_cli(tmp_path, capsys):
         rows.append(",".join([doc["id"]] + [repr(x) for x in (
             *r.axis_point, *r.axis_direction, r.distance, r.apex_angle_degrees)]))
     (tmp_path / "cones.csv").write_text("\n".join(rows) + "\n")
+    page = tmp_path / "cones.html"
     assert main(["conformance", "grade", str(out), "--results",
-                 str(tmp_path / "cones.csv")]) == 0
+                 str(tmp_path / "cones.csv"), "--html", str(page)]) == 0
     assert "angle" in capsys.readouterr().out
+    html = page.read_text()
+    assert "<th>angle</th>" in html and "2 of 2 cases passed" in html
     with pytest.raises(InvalidInputError, match="cone cases are LS"):
         generate("cone", "MZ", "full", 1, seed=0)
     with pytest.raises(SystemExit):
