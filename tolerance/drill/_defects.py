@@ -64,7 +64,8 @@ import numpy as np
 from reference import InvalidInputError
 
 from ..ellipse import ellipse_distance, fit_ellipse
-from ..report._decision import CONFORMANCE_PROVED, NONCONFORMANCE_PROVED, NOT_PROVED, check_limits
+from ..report._decision import (CONFORMANCE_PROVED, NONCONFORMANCE_PROVED, NOT_PROVED,
+                                check_limits, classify)
 
 __all__ = ["Departure", "LipStraightness", "Eccentricity", "DefectDecision", "DrillDefects",
            "inspect_defects", "DEFAULT_TOLERANCE_UM", "DEFAULT_CHIP_THRESHOLD_PX"]
@@ -370,9 +371,7 @@ def _runs(r, thr, pos, closed, min_points=3, min_length=1.5, join=2.0):
             b += 1
         if out and out[-1][2] == s and pos[a] - pos[out[-1][1]] <= join:
             out[-1] = (out[-1][0], b, s)
-        elif out and a <= out[-1][1]:
-            pass
-        else:
+        else:  # a run never reaches back into the previous one: it stopped at |r| <= thr/2
             out.append((a, b, s))
         i = b + 1
     keep = []
@@ -453,21 +452,31 @@ def _robust_line(p0, thr_min, rounds=4):
     keep = _lqs_keep(p, thr_min) if len(p) >= 4 else np.ones(len(p), bool)
     if keep.sum() < 2:
         keep = np.ones(len(p), bool)
-    ln = fit_line(p[keep])
+    ln, keep = _reweight(p, keep, fit_line, lambda f, q: f.distance(q), thr_min, rounds, 2)
+    out = np.zeros(len(p0), bool)
+    out[order] = keep
+    return ln, out
+
+
+def _reweight(p, keep, fit, residuals, thr_min, rounds, min_keep, model=None):
+    """Refit on the points within the inlier band of the current fit's residuals: ``rounds``
+    wide rounds, then ``rounds`` narrow ones (each ends early when the set is stable), never
+    on fewer than ``min_keep`` points; ``model``: the fit of ``p[keep]`` when already made.
+    Returns ``(fit, keep)``."""
+    if model is None:
+        model = fit(p[keep])
     for it in range(2 * rounds):
-        r = ln.distance(p)
+        r = residuals(model, p)
         new = np.abs(r) <= _inlier_band(r[keep], thr_min, wide=it < rounds)
-        if new.sum() < 2:
+        if new.sum() < min_keep:
             break
         if np.array_equal(new, keep):
             if it < rounds:
                 continue
             break
         keep = new
-        ln = fit_line(p[keep])
-    out = np.zeros(len(p0), bool)
-    out[order] = keep
-    return ln, out
+        model = fit(p[keep])
+    return model, keep
 
 
 def _robust_ellipse(p0, thr_min, rounds=4):
@@ -476,17 +485,8 @@ def _robust_ellipse(p0, thr_min, rounds=4):
     order = np.argsort(np.arctan2(p0[:, 1] - fit.center[1], p0[:, 0] - fit.center[0]))
     p = p0[order]
     keep = np.ones(len(p), bool)
-    for it in range(2 * rounds):
-        r = fit.residuals(p)
-        new = np.abs(r) <= _inlier_band(r[keep], thr_min, wide=it < rounds)
-        if new.sum() < 6:
-            break
-        if np.array_equal(new, keep):
-            if it < rounds:
-                continue
-            break
-        keep = new
-        fit = fit_ellipse(p[keep], "geometric")
+    fit, keep = _reweight(p, keep, lambda q: fit_ellipse(q, "geometric"),
+                          lambda f, q: f.residuals(q), thr_min, rounds, 6, model=fit)
     out = np.zeros(len(p0), bool)
     out[order] = keep
     return fit, out
@@ -501,14 +501,7 @@ def _decision(name, value_px, lo_px, hi_px, proved, scale, t, u, reason_px=""):
     lo, hi = Fraction(float(lo_px)) * f, Fraction(float(hi_px)) * f
     what = "the proved bracket" if proved else ("the computed value (with its rounding "
                                                 "allowance)" if not reason_px else reason_px)
-    if hi <= t - u:
-        res, why = CONFORMANCE_PROVED, f"{what} is <= T - U"
-    elif lo > t + u:
-        res, why = NONCONFORMANCE_PROVED, f"{what} is > T + U"
-    elif hi <= t + u and lo > t - u:
-        res, why = NOT_PROVED, f"{what} lies in the uncertainty zone (T - U, T + U]"
-    else:
-        res, why = NOT_PROVED, f"{what} straddles T - U or T + U"
+    res, why = classify(lo, hi, t, u, what)
     return DefectDecision(name, float(value_px), float(Fraction(float(value_px)) * f),
                           float(lo), float(hi), proved, res, why)
 

@@ -42,7 +42,7 @@ from dataclasses import dataclass
 from decimal import Decimal, InvalidOperation
 from fractions import Fraction
 
-__all__ = ["UNITS", "unit_factor", "convert", "exact_value", "Decision", "decide", "check_limits",
+__all__ = ["UNITS", "unit_factor", "convert", "exact_value", "Decision", "decide", "classify", "check_limits",
            "DECISION_RULE", "CONFORMANCE_PROVED", "NONCONFORMANCE_PROVED", "NOT_PROVED",
            "DECISION_REFERENCES", "UNIT_SYMBOLS", "UNIT_DEFINITIONS"]
 
@@ -225,6 +225,28 @@ def check_limits(tolerance, uncertainty=None) -> tuple[Fraction, Fraction]:
     return t, u
 
 
+def classify(lo, hi, t, u, what: str) -> tuple[str, str]:
+    """The ISO 14253-1 decision for a value known to lie in ``[lo, hi]`` against the upper
+    limit ``t`` with the expanded uncertainty ``u`` (all exact): conformance proved when
+    ``hi <= t - u``, nonconformance proved when ``lo > t + u``, otherwise not provable;
+    ``what`` names the interval in the reason.
+
+    Examples
+    --------
+    >>> classify(Fraction(1), Fraction(2), Fraction(5), Fraction(1), "the bracket")
+    ('conformance proved', 'the bracket is <= T - U')
+    >>> classify(Fraction(9, 2), Fraction(5), Fraction(5), Fraction(1), "the bracket")[1]
+    'the bracket lies in the uncertainty zone (T - U, T + U]'
+    """
+    if hi <= t - u:
+        return CONFORMANCE_PROVED, f"{what} is <= T - U"
+    if lo > t + u:
+        return NONCONFORMANCE_PROVED, f"{what} is > T + U"
+    if hi <= t + u and lo > t - u:
+        return NOT_PROVED, f"{what} lies in the uncertainty zone (T - U, T + U]"
+    return NOT_PROVED, f"{what} straddles T - U or T + U"
+
+
 def decide(entry, tolerance, uncertainty=None, *, units: str = "mm",
            form_units: str | None = None) -> Decision:
     """The ISO 14253-1 decision on the RONt of one reference entry (module docstring).
@@ -286,13 +308,6 @@ def decide(entry, tolerance, uncertainty=None, *, units: str = "mm",
         hi = Fraction(float(ver.upper_bound)) * factor
         proved = True
     what = "the proved bracket" if proved else "the computed value (with its rounding allowance)"
-    if hi <= t - u:
-        result, why = CONFORMANCE_PROVED, f"{what} is <= T - U"
-    elif lo > t + u:
-        result, why = NONCONFORMANCE_PROVED, f"{what} is > T + U"
-    elif hi <= t + u and lo > t - u:
-        result, why = NOT_PROVED, f"{what} lies in the uncertainty zone (T - U, T + U]"
-    else:
-        result, why = NOT_PROVED, f"{what} straddles T - U or T + U"
+    result, why = classify(lo, hi, t, u, what)
     return Decision(value=value, lower=lo, upper=hi, value_proved=proved,
                     computation=entry.verdict, result=result, reason=why, **args)
