@@ -1,5 +1,11 @@
 """Helpers shared by the CLI tests."""
 
+import os
+import signal
+import subprocess
+
+import pytest
+
 from tolerance.cli import main
 
 
@@ -30,3 +36,21 @@ def signed_zeros(doc) -> list:
 
 #: a number printed as a negative zero: -0, -0.000, -0.0e+00 (not -0.001)
 NEGATIVE_ZERO_TEXT = r"(?<![0-9.eE])-0(\.0*)?(e[+-]?0+)?(?![0-9.])"
+
+
+def print_in_chromium(page, pdf, timeout=120) -> int:
+    """Print the HTML file ``page`` to ``pdf`` with headless Chromium; its exit code.
+
+    No pipes (Chromium's helper processes would hold them open past a timeout) and a
+    session of its own, so that a timeout kills every process it started (and fails the
+    test)."""
+    proc = subprocess.Popen(["chromium", "--headless", "--no-sandbox", "--disable-gpu",
+                             "--no-pdf-header-footer", f"--print-to-pdf={pdf}", page.as_uri()],
+                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        return proc.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+        pytest.fail(f"headless Chromium did not print the page within {timeout} s")

@@ -12,8 +12,6 @@ import io
 import json
 import os
 import shutil
-import signal
-import subprocess
 import unicodedata
 from html.parser import HTMLParser
 
@@ -21,6 +19,8 @@ import pytest
 
 from conformance import generate, write_suite
 from tolerance.cli import main
+
+from cli_helpers import print_in_chromium
 
 
 @pytest.fixture(scope="module")
@@ -129,19 +129,7 @@ def test_html_report_prints_one_page_per_element_in_a_real_browser(graded, capsy
     assert main(["conformance", "grade", str(g["suite"]), "--results", str(g["results"]),
                  "--html", str(page)]) == 4
     capsys.readouterr()
-    # no pipes (Chromium's helper processes would hold them open past a timeout) and a
-    # session of its own, so that a timeout kills every process it started
-    proc = subprocess.Popen(["chromium", "--headless", "--no-sandbox", "--disable-gpu",
-                             "--no-pdf-header-footer", f"--print-to-pdf={pdf}", page.as_uri()],
-                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)
-    try:
-        rc = proc.wait(timeout=120)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
-        pytest.fail("headless Chromium did not print the page within 120 s")
-    assert rc == 0
+    assert print_in_chromium(page, pdf) == 0
     reader = pypdf.PdfReader(io.BytesIO(pdf.read_bytes()))
     # NFKC: the PDF's text has the font's ligatures ("ﬀ" in "offset")
     texts = [unicodedata.normalize("NFKC", pg.extract_text()) for pg in reader.pages]

@@ -8,9 +8,7 @@ import dataclasses
 import io
 import json
 import math
-import os
 import shutil
-import signal
 import subprocess
 
 import numpy as np
@@ -23,7 +21,7 @@ from tolerance.report import REFERENCES, circle_report, to_html, to_json, to_pdf
 from tolerance.report import _plot as plot
 from tolerance.report._plot import _circle_deviation, polar_geometry
 
-from cli_helpers import run, write
+from cli_helpers import print_in_chromium, run
 
 A3, A15, R, N = 4e-3, 1e-3, 25.0, 720
 
@@ -294,19 +292,7 @@ def test_html_prints_in_a_real_browser(capsys, tmp_path):
     assert run(capsys, "circle", "--example", "jywe1999", "--tolerance", "0.01",
                "--harmonics", "8", "--html", str(page))[0] == 0
     pdf = tmp_path / "print.pdf"
-    # no pipes (Chromium's helper processes would hold them open past a timeout) and a
-    # session of its own, so that a timeout kills every process it started
-    proc = subprocess.Popen(["chromium", "--headless", "--no-sandbox", "--disable-gpu",
-                             "--no-pdf-header-footer", f"--print-to-pdf={pdf}", page.as_uri()],
-                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)
-    try:
-        rc = proc.wait(timeout=120)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
-        pytest.fail("headless Chromium did not print the page within 120 s")
-    assert rc == 0
+    assert print_in_chromium(page, pdf) == 0
     reader, text = _pdf_text(pdf.read_bytes())
     assert 1 <= len(reader.pages) <= 2
     assert "Polar plot and harmonics" in text and "conformance proved" in text
