@@ -3,7 +3,7 @@
 Thresholds written down before the runs: every MZ case certified by the verifier with the
 constructed width (within the verifier's stated slack); our LS within 1e-12 of the scale
 (size plus the distance of the centre from the origin) of the constructed answer on the
-unrounded data (1e-11 for the 20-degree arcs and thin strips of near-degenerate), and correct
+unrounded data (the 20-degree arcs too: the circle's compensated refinement), and correct
 to every published digit (rounding-aware, MPE 0) of the 40-digit reference on the rounded data.
 """
 
@@ -93,8 +93,7 @@ def test_ls_cases_agree_with_the_construction_and_every_published_digit(element)
             scale = case.size + float(np.linalg.norm(
                 [float(x) for x in case.constructed["center"]]))
             err = _ls_error(element, before, case.constructed, case.size)
-            limit = (1e-11 if family == "near-degenerate" else 1e-12) * scale
-            assert err <= limit, (case.id, err / scale)
+            assert err <= 1e-12 * scale, (case.id, err / scale)
             worst = max(worst, err / scale)
             # rounded data: our LS printed to the case's report_decimals is correct to
             # every digit given (rounding-aware, MPE 0 on every parameter)
