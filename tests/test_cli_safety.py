@@ -237,7 +237,7 @@ def _check_written(tmp_path, target, others, diff, err):
     want = {str(Path(target).relative_to(tmp_path))} | {p.name for p in others.values()}
     assert diff == want, diff
     assert Path(target).read_bytes() != b"old contents\n"
-    assert err == ""
+    assert [x for x in err.splitlines() if ": warning: " not in x] == [], err  # no error
 
 
 @pytest.mark.parametrize("cmd, option, kind", MATRIX)
@@ -335,7 +335,7 @@ def test_force_replaces_every_existing_output(capsys, tmp_path, cmd):
     before = snapshot(tmp_path)
     rc, _, err = run(capsys, *argv, "--force")
     assert rc == ok if ok is not None else rc in (EXIT_OK, EXIT_NOT_CERTIFIED), err
-    assert err == ""
+    assert [x for x in err.splitlines() if ": warning: " not in x] == [], err  # no error
     assert changed(before, snapshot(tmp_path)) == {str(t.relative_to(tmp_path)) for t in targets}
     assert all(t.read_bytes() != b"old contents\n" for t in targets)
 

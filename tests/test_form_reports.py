@@ -379,7 +379,8 @@ def test_coarse_resolution_is_warned_everywhere(tmp_path, capsys):
     # read to 0.1 mm, a zone 0.5 mm wide: the resolution is a fifth of STRt
     f = write(tmp_path, "c.csv", "0,0\n1,0.5\n2,0\n3,0.2\n")
     rc, out, err = run(capsys, "line", str(f), "--json")
-    assert rc == EXIT_OK and err == ""
+    # on stderr too, as the circle's (the exit code unchanged)
+    assert rc == EXIT_OK and err.startswith("tolerance line: warning: the resolution")
     assert any(n.startswith("warning: the resolution") for n in json.loads(out)["notes"])
     rep = tolerance.straightness(f)
     assert rep.to_text().splitlines()[1].startswith("WARNING: the resolution of the data")

@@ -12,6 +12,8 @@ Reports (:mod:`tolerance.report`)
     circle_report, CircleReport, to_json, to_text, to_html
     roundness (points, array or path -> the CircleReport, as ``tolerance circle``)
     straightness, flatness (-> the FlatReport, as ``tolerance line`` / ``tolerance plane``)
+    sphericity, cylindricity, conicity (-> the ElementReport, as ``tolerance sphere`` /
+    ``tolerance cylinder`` / ``tolerance cone``)
 Errors
     ToleranceError, InvalidInputError
 Version
@@ -38,7 +40,7 @@ __all__ = [
     "maximum_inscribed_circle",
     "read_points", "load_example", "example_names", "LoadedPoints", "PlaneProjection",
     "circle_report", "CircleReport", "to_json", "to_text", "to_html",
-    "roundness", "straightness", "flatness",
+    "roundness", "straightness", "flatness", "sphericity", "cylindricity", "conicity",
 ]
 
 # The names above are imported on first use (PEP 562): ``tolerance --version`` and
@@ -46,7 +48,7 @@ __all__ = [
 _FROM = {name: "reference" for name in __all__[1:13]}
 _FROM.update({name: "tolerance.io" for name in __all__[13:18]})
 _FROM.update({name: "tolerance.report" for name in __all__[18:23]})
-_FROM.update({name: "tolerance._api" for name in ("roundness", "straightness", "flatness")})
+_FROM.update({name: "tolerance._api" for name in __all__[23:]})
 
 
 def __getattr__(name):

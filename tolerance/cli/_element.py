@@ -12,6 +12,7 @@ import argparse
 import contextlib
 import inspect
 import json
+import numbers
 import sys
 import textwrap
 
@@ -19,6 +20,7 @@ import reference
 from reference import InvalidInputError, Verdict
 
 from ._args import add_force_argument, decimal_text
+from ._line import check_report_options, check_report_values, plan_outputs
 from ._main import EXIT_NOT_CERTIFIED, EXIT_OK, EXIT_OUT_OF_TOLERANCE
 from ._progress import progress_bar
 from ..io import read_points
@@ -26,7 +28,8 @@ from ..report import certificates_document, element_full_report
 from ..report._decision import NONCONFORMANCE_PROVED, UNITS
 from ..report._element_report import ELEMENT_DECISION_REFERENCES
 
-__all__ = ["register", "evaluate_element"]
+__all__ = ["register", "evaluate_element", "element_evaluation", "exit_status",
+           "DEFAULT_CELLS"]
 
 #: element -> ((reference name, reference function), ...); the first (LS) must succeed.
 #: A cone has LS and MZ only (no circumscribed or inscribed cone is defined here).
@@ -103,13 +106,13 @@ def register(subparsers) -> None:
                             "re-check them with 'tolerance verify OUT.json FILE'")
         _add_report_arguments(p, form)
         if element == "cylinder":
-            p.add_argument("--cells", type=_positive_int, default=400, metavar="N",
+            p.add_argument("--cells", type=_positive_int, default=DEFAULT_CELLS["cylinder"], metavar="N",
                            help="cells of the branch and bound over axis directions for the "
                                 "MZ, MC and MI brackets (default 400, at most 1000, the "
                                 "verifier's limit; more cells, a narrower bracket, a longer "
                                 "run)")
         if element == "cone":
-            p.add_argument("--cells", type=_positive_int, default=3, metavar="N",
+            p.add_argument("--cells", type=_positive_int, default=DEFAULT_CELLS["cone"], metavar="N",
                            help="direction cells for the MZ bracket's lower bound (default "
                                 "3: the zone and a lower bound of 0, in seconds; 48 or more "
                                 "run the branch and bound, about 0.1 to 0.3 s a cell, a few "
@@ -228,22 +231,79 @@ def exit_status(report) -> int:
     return EXIT_OK
 
 
+#: the default cell budgets of the brackets (``--cells``): element -> cells
+DEFAULT_CELLS = {"cylinder": 400, "cone": 3}
+
+
+def element_evaluation(element, points, *, cells=None, progress=None, notes=None,
+                       tolerance=None, uncertainty=None, units="mm", report_units=None,
+                       decision_reference=None, part=None, meta=None, digits=None,
+                       date=None):
+    """``(results, report)``: every reference of a sphere's, cylinder's or cone's points
+    and their :class:`tolerance.report.ElementReport` -- the one code path of ``tolerance
+    sphere|cylinder|cone`` and :func:`tolerance.sphericity`, :func:`tolerance.cylindricity`,
+    :func:`tolerance.conicity` (which document the arguments).  Option values are checked
+    before any solver runs (``ValueError``); ``cells=None`` is the command's default
+    (:data:`DEFAULT_CELLS`), a sphere takes none (its references are solved exactly).
+
+    Examples
+    --------
+    >>> import reference
+    >>> pts = reference.validate_points([[1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, -1, 0],
+    ...                                  [0, 0, 1], [0, 0, -1.01]], dim=3)
+    >>> results, rep = element_evaluation("sphere", pts, tolerance="0.003")
+    >>> sorted(results), rep.decision.result, exit_status(rep)
+    (['LS', 'MC', 'MI', 'MZ'], 'nonconformance proved', 5)
+    """
+    if element not in _METHODS:
+        raise ValueError(f"element must be one of {', '.join(_METHODS)}; got {element!r}")
+    if element in DEFAULT_CELLS:
+        cells = DEFAULT_CELLS[element] if cells is None else cells
+        if isinstance(cells, bool) or not isinstance(cells, numbers.Integral) \
+                or not 1 <= cells <= 1000:
+            raise ValueError(f"cells must be a whole number from 1 to 1000 (the verifier's "
+                             f"limit); got {cells!r}")
+        options = {"max_cells": int(cells)}
+    elif cells is not None:
+        raise ValueError(f"cells: a {element} takes no cell budget (its references are "
+                         f"solved exactly); got {cells!r}")
+    else:
+        options = {}
+    meta = check_report_values(units, report_units, tolerance, uncertainty, meta)
+    decision_reference = "MZ" if decision_reference is None else decision_reference
+    if decision_reference not in ELEMENT_DECISION_REFERENCES:
+        raise ValueError("decision_reference must be one of "
+                         f"{', '.join(ELEMENT_DECISION_REFERENCES)}; got {decision_reference!r}")
+    if digits is not None and (isinstance(digits, bool) or not isinstance(
+            digits, numbers.Integral) or not 0 <= digits <= 30):
+        raise ValueError(f"digits must be a whole number from 0 to 30; got {digits!r}")
+    results = evaluate_element(element, points, progress=progress, **options)
+    report = element_full_report(
+        element, points, results,
+        notes=list(getattr(points, "notes", ())) if notes is None else list(notes),
+        units=units, form_units=report_units, tolerance=tolerance, uncertainty=uncertainty,
+        decision_reference=decision_reference, part=part, meta=meta, digits=digits,
+        date=date)
+    return results, report
+
+
 def _run(args) -> int:
     element = args._element
     from ._circle import report_date
-    from ._line import check_report_options, plan_outputs
 
     check_report_options(args)
     outputs = plan_outputs(args)  # every output path checked before the input is read
     points = read_points(args.file, dim=3)
-    options = {"max_cells": args.cells} if element in ("cylinder", "cone") else {}
+    cells = getattr(args, "cells", None)
     bar = (lambda name: _cells_progress(name, args.cells)) if element == "cylinder" else None
-    results = evaluate_element(element, points, progress=bar, **options)
-    report = element_full_report(
-        element, points, results, notes=list(getattr(points, "notes", ())), units=args.units,
-        tolerance=args.tolerance, uncertainty=args.uncertainty,
-        decision_reference=args.decision_reference or "MZ", meta=args.meta_items,
-        digits=args.digits, date=report_date() if (args.html or args.pdf) else None)
+    results, report = element_evaluation(
+        element, points, cells=cells, progress=bar, tolerance=args.tolerance,
+        uncertainty=args.uncertainty, units=args.units,
+        decision_reference=args.decision_reference, part=args.part, meta=args.meta_items,
+        digits=args.digits,
+        date=report_date() if (args.html or args.pdf) else None)
+    for warning in report.warnings:
+        sys.stderr.write(f"tolerance {element}: warning: {warning}\n")
     if args.certificate is not None:
         doc = certificates_document(element, points, results)
         outputs.put("--certificate", json.dumps(doc, indent=1, allow_nan=False) + "\n")

@@ -29,7 +29,7 @@ from ..report._decision import CONFORMANCE_PROVED, NONCONFORMANCE_PROVED, UNITS,
 from ..report._flat_report import FLAT_DECISION_REFERENCES, FlatReport, flat_report
 
 __all__ = ["register", "evaluate_line", "LINE_SCHEMA", "flat_evaluation", "exit_status",
-           "load_line_points", "drop_constant_column"]
+           "load_line_points", "drop_constant_column", "check_report_values"]
 
 LINE_SCHEMA = "tolerance.line/1"
 
@@ -199,6 +199,25 @@ def exit_status(report, strict: bool = False) -> int:
     return EXIT_OK
 
 
+def check_report_values(units, report_units, tolerance, uncertainty, meta):
+    """The report options of the Python API checked before any solver runs (a
+    ``ValueError`` naming the option): the units, ``0 <= U < T``, an uncertainty only
+    with a tolerance; the checked metadata (:func:`tolerance.report.check_meta`).
+
+    Examples
+    --------
+    >>> check_report_values("mm", "um", "0.01", None, {"operator": "A. Smith"})
+    (('operator', 'A. Smith'),)
+    """
+    unit_factor(units, units if report_units is None else report_units)
+    if tolerance is not None:
+        check_limits(tolerance, uncertainty)
+    elif uncertainty is not None:
+        raise ValueError("an uncertainty needs a tolerance: the decision compares the form "
+                         "with T - U and T + U")
+    return check_meta(meta)
+
+
 def flat_evaluation(feature, points, *, raw=None, notes=(), direction=None, tolerance=None,
                     uncertainty=None, units="mm", report_units=None, decision_reference=None,
                     part=None, meta=None, digits=None, date=None):
@@ -218,13 +237,7 @@ def flat_evaluation(feature, points, *, raw=None, notes=(), direction=None, tole
     axes = ("x", "y") if feature == "line" else ("x", "y", "z")
     if direction is not None and direction not in axes:
         raise ValueError(f"direction must be one of {', '.join(axes)}; got {direction!r}")
-    unit_factor(units, units if report_units is None else report_units)
-    if tolerance is not None:
-        check_limits(tolerance, uncertainty)
-    elif uncertainty is not None:
-        raise ValueError("an uncertainty needs a tolerance: the decision compares the zone "
-                         "width with T - U and T + U")
-    meta = check_meta(meta)
+    meta = check_report_values(units, report_units, tolerance, uncertainty, meta)
     if direction and feature == "line" and points.dim != 2:
         src = getattr(raw if raw is not None else points, "source", None) or "points"
         raise InvalidInputError(f"{src}: --direction needs 2-D points; got 3-D points")
@@ -298,6 +311,8 @@ def run_report(feature, args, points, notes, raw=None) -> int:
         report_units=args.report_units, decision_reference=args.decision_reference,
         part=args.part, meta=args.meta_items, digits=args.digits,
         date=report_date() if (args.html or args.pdf) else None)
+    for warning in report.warnings:  # as tolerance circle: on stderr and in every rendering
+        sys.stderr.write(f"tolerance {feature}: warning: {warning}\n")
     if args.certificate is not None:
         doc = certificates_document(feature, points, results, raw)
         outputs.put("--certificate", json.dumps(doc, indent=1, allow_nan=False) + "\n")
