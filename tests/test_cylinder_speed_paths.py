@@ -17,7 +17,9 @@ import pytest
 import reference
 from reference.exact.points import PointSet
 from reference.solvers.cylinder._common import distances, fit_axis
-from reference.verifier.cylinder import _float_candidates, axis_extremes
+from reference.verifier.cylinder import (_float_candidates, axis_extremes, cell_angle,
+                                         cell_coordinates, cell_corners, householder_frame,
+                                         stereo_direction)
 
 
 def brute_extremes(ps, C, A):
@@ -81,6 +83,46 @@ def test_float_filter_on_decimal_text_and_rational_claims():
     C = [Fraction(12325, 100) + Fraction(1, 3 * 10**12), Fraction(-15, 2), Fraction(0)]
     A = [Fraction(1, 7 * 10**10), Fraction(-1, 3 * 10**11), Fraction(1)]
     assert axis_extremes(ps, C, A) == brute_extremes(ps, C, A)
+
+
+def _coordinates_by_the_definition(ps, cell, o):
+    """The cell's exact coordinates straight from the rational frame (the definition the
+    integer-denominator path of ``cell_coordinates`` must reproduce)."""
+    f, k, i, j, X, Y, sub = cell
+    u = stereo_direction(X, Y)
+    ang = cell_angle(u, cell_corners(f, k, i, j))
+    if ang is None:
+        return None
+    e1, e2 = householder_frame(u)
+    pts = []
+    for t in sub:
+        r = [ps.exact(t)[m] - o[m] for m in range(3)]
+        pts.append(tuple(sum(a * b for a, b in zip(r, e)) for e in (e1, e2, u)))
+    return pts, ang[0], ang[1]
+
+
+def test_cell_coordinates_are_the_rational_frame_exactly():
+    # float input and decimal text, axis points that are floats, decimals and thirds,
+    # directions from dyadic cells, arbitrary rationals and large exponents
+    rng = np.random.default_rng(5)
+    P = rng.normal(size=(12, 3)) * [3.0, 2.0, 7.0] + [1e6, -2.5, 0.125]
+    text = tuple(tuple(repr(float(x)) + "3" for x in row) for row in P)
+    sets = [PointSet(P), PointSet(np.array([[float(x) for x in r] for r in text]), text)]
+    axes = [[Fraction(0)] * 3, [Fraction(10**6), Fraction(-5, 2), Fraction(1, 3)],
+            [Fraction(float(x)) for x in P[4]]]
+    dirs = [(Fraction(0), Fraction(0)), (Fraction(1, 3), Fraction(-2, 7)),
+            (Fraction(5, 2**40), Fraction(-3, 2**41)), (Fraction(0.7), Fraction(-0.2)),
+            (Fraction(-10**9 + 1, 10**9), Fraction(1, 10**15))]
+    done = 0
+    for ps in sets:
+        for o in axes:
+            for X, Y in dirs:
+                for cell in [(2, 3, 4, 4, X, Y, list(range(12))),
+                             (0, 1, 1, 0, X, Y, [0, 5, 11]), (2, 41, 2**40, 2**40, X, Y, [3])]:
+                    want = _coordinates_by_the_definition(ps, cell, o)
+                    assert cell_coordinates(ps, cell, o) == want
+                    done += want is not None
+    assert done >= 40
 
 
 def test_fit_on_a_pool_matches_the_full_fit():

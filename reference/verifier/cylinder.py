@@ -216,10 +216,45 @@ def read_cell(c, n: int, mc: bool = False):
     return f, k, i, j, X, Y, sub, lp
 
 
+def integer_frame(X: Fraction, Y: Fraction):
+    """The direction and Householder frame of :func:`stereo_direction` and
+    :func:`householder_frame` over one integer denominator: ``(U, E1, E2, q)`` with integer
+    vectors and ``u = U / q``, ``e1 = E1 / q``, ``e2 = E2 / q``.
+
+    With ``X = a / d``, ``Y = b / d`` (``d > 0``) and ``q = a^2 + b^2 + d^2``: ``u = (2ad, 2bd,
+    d^2 - a^2 - b^2) / q``; the reflection vector ``u + e_z = (2d / q) (a, b, d)``, and a
+    Householder reflection does not change when its vector is scaled, so with ``w = (a, b,
+    d)``, ``w.w = q``: ``e1 = e_x - 2 a w / q``, ``e2 = e_y - 2 b w / q``.  The same rationals
+    as the two functions (exact arithmetic), a few integer products instead of some forty
+    rational operations.
+
+    Examples
+    --------
+    >>> integer_frame(Fraction(1, 2), Fraction(0))
+    ((4, 0, 3), (3, 0, -4), (0, 5, 0), 5)
+    >>> u = stereo_direction(Fraction(1, 3), Fraction(-2, 7))
+    >>> U, E1, E2, q = integer_frame(Fraction(1, 3), Fraction(-2, 7))
+    >>> tuple(Fraction(t, q) for t in U) == u
+    True
+    >>> (tuple(Fraction(t, q) for t in E1), tuple(Fraction(t, q) for t in E2)) == householder_frame(u)
+    True
+    """
+    d = math.lcm(X.denominator, Y.denominator)
+    a, b = X.numerator * (d // X.denominator), Y.numerator * (d // Y.denominator)
+    q = a * a + b * b + d * d
+    U = (2 * a * d, 2 * b * d, d * d - a * a - b * b)
+    E1 = (q - 2 * a * a, -2 * a * b, -2 * a * d)
+    E2 = (-2 * a * b, q - 2 * b * b, -2 * b * d)
+    return U, E1, E2, q
+
+
 def cell_coordinates(ps: PointSet, cell, o):
     """The cell's subset in the frame ``(e1, e2, u0)`` of its direction about ``o``, exactly:
     ``([(x, y, z)], sin_hi, omc_hi)`` with :func:`cell_angle`'s bounds; ``None`` when the
-    cell is too wide for its direction.
+    cell is too wide for its direction.  The frame is :func:`householder_frame` of
+    :func:`stereo_direction`, computed over one integer denominator
+    (:func:`integer_frame`), each point's offset from ``o`` over one denominator too: the
+    same rationals, one normalisation per coordinate.
 
     Examples
     --------
@@ -231,16 +266,22 @@ def cell_coordinates(ps: PointSet, cell, o):
     (Fraction(2, 1), Fraction(1, 1), True)
     """
     f, k, i, j, X, Y, sub = cell[:7]
+    X, Y = Fraction(X), Fraction(Y)
     u = stereo_direction(X, Y)
     ang = cell_angle(u, cell_corners(f, k, i, j))
     if ang is None:
         return None
-    e1, e2 = householder_frame(u)
+    U, E1, E2, q = integer_frame(X, Y)
+    o = [Fraction(t) for t in o]
     out = []
     for idx in sub:
         P = ps.exact(idx)
-        r = [P[m] - o[m] for m in range(3)]
-        out.append(tuple(sum(a * b for a, b in zip(r, e)) for e in (e1, e2, u)))
+        D = math.lcm(*(t.denominator for t in P), *(t.denominator for t in o))
+        R = [P[m].numerator * (D // P[m].denominator) - o[m].numerator * (D // o[m].denominator)
+             for m in range(3)]
+        Dq = D * q
+        out.append(tuple(Fraction(R[0] * e[0] + R[1] * e[1] + R[2] * e[2], Dq)
+                         for e in (E1, E2, U)))
     return out, ang[0], ang[1]
 
 
