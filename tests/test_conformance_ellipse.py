@@ -63,8 +63,6 @@ def test_geometric_fit_agrees_with_the_construction_and_every_published_digit(ca
     worst = plain = 0.0
     for fam, cs in cases.items():
         for case in cs:
-            if case.parameters["span_deg"] == 30:
-                continue  # test_thirty_degree_arcs
             xy = _unrounded(case)
             err = _error(_fit(xy), case.constructed, case.size)
             assert err <= 1e-12, (case.id, err)
@@ -78,24 +76,24 @@ def test_geometric_fit_agrees_with_the_construction_and_every_published_digit(ca
                               uncertainty=case.uncertainty, mpe=MPE0)
             assert g.passed, (case.id, g.message)
             assert list(g.parameters) == ["position", "orientation", "size", "form"]
-    assert 0 < worst <= 1e-12  # measured 1.3e-15 (90-degree arc); was 3.8e-12 before
+    assert 0 < worst <= 1e-12  # measured 2.6e-13 (30-degree arc); 1.3e-15 from 90 degrees
 
 
 def test_geometric_fit_on_a_thirty_degree_arc_converges(cases):
-    """The 30-degree arc (43 points): converged (first-order test) in 174 iterations, to
-    2.3e-12 of the size from the constructed ellipse; the 40-digit LS ellipse of the same
-    float64 points is 1.0e-13 from it, so what remains is our float64 arithmetic (the
-    residuals are computed about the centre, 11 RMS radii of the data from their centroid,
-    and the scaled Jacobian's condition is 6e4).  In
-    the default 100 iterations it is not converged, and says so."""
+    """The 30-degree arc (43 points): converged (first-order test) within the default
+    iterations, 25 with the geodesic acceleration (174 without, more than the default 100),
+    and after the compensated refinement 2.6e-13 of the size from the constructed ellipse
+    (2.4e-12 at the float64 fixed point); the same fit capped at 5 iterations says it has
+    not converged, and why."""
     case = cases["partial-arc"][3]
     assert case.parameters["span_deg"] == 30
     xy = _unrounded(case)
-    f = fit_ellipse(xy, "geometric", max_iter=400)
-    assert f.success, f.message
-    assert _error(f, case.constructed, case.size) <= 1e-11
-    short = fit_ellipse(xy, "geometric")
-    assert not short.success and short.message.startswith("not converged: 100 iterations")
+    f = _fit(xy)
+    assert f.nit <= 50, f.nit
+    assert "compensated residuals" in f.message
+    assert _error(f, case.constructed, case.size) <= 1e-12
+    short = fit_ellipse(xy, "geometric", max_iter=5)
+    assert not short.success and short.message.startswith("not converged: 5 iterations")
 
 
 def test_the_first_order_test_on_constructed_ellipses(cases):
@@ -114,13 +112,27 @@ def test_the_first_order_test_on_constructed_ellipses(cases):
         assert _stationarity(d, p, *_geom_normal_eqs(d, p)) > GRADIENT_TOL, case.id
 
 
-@pytest.mark.xfail(strict=True, reason="float64 floor: the fit is 2.2e-12 of the size from "
-                   "the 40-digit LS ellipse of these float64 points on a 30-degree arc "
-                   "(residuals rounded at 4 u R, amplified by the condition 6e4)")
-def test_geometric_fit_on_a_thirty_degree_arc_to_1e12(cases):
-    case = cases["partial-arc"][3]
-    f = fit_ellipse(_unrounded(case), "geometric", max_iter=400)
-    assert _error(f, case.constructed, case.size) <= 1e-12
+def test_geometric_fit_on_short_arcs_against_forty_digits(cases):
+    """Against the 40-digit LS ellipse of the same float64 points (the generator's
+    Gauss-Newton, another code path), relative to the size plus the centre's distance from
+    the origin: the 30-degree arc within 1e-12 (measured 1.6e-13; the float64 fixed point
+    alone is 2.3e-12 away: the residuals' and the gradient's rounding, amplified by the
+    condition of the arc), the 90-degree arc within 1e-14."""
+    import mpmath as mp
+
+    from conformance._ellipse import _DPS, _ls_ellipse
+    for case, limit in ((cases["partial-arc"][3], 1e-12), (cases["partial-arc"][2], 1e-14)):
+        xy = _unrounded(case)
+        con = case.constructed
+        with mp.workdps(_DPS):
+            pts = [(mp.mpf(x), mp.mpf(y)) for x, y in xy]
+            q = [mp.mpf(v) for v in (*con["center"], *con["semi_axes"], con["angle"])]
+            cr, sr = mp.cos(q[4]), mp.sin(q[4])
+            ts = [mp.atan2((cr * (y - q[1]) - sr * (x - q[0])) / q[3],
+                           (cr * (x - q[0]) + sr * (y - q[1])) / q[2]) for x, y in pts]
+            ref = [mp.nstr(v, 25) for v in _ls_ellipse(mp, pts, q, ts)[0]]
+        lsq = {"center": ref[:2], "semi_axes": ref[2:4], "angle": ref[4]}
+        assert _error(_fit(xy), lsq, case.size) <= limit, case.id
 
 
 def _sse(xy, center, axes, angle):

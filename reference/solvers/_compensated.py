@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["two_sum", "two_prod", "circle_residual_sums"]
+__all__ = ["two_sum", "two_prod", "dot2", "circle_residual_sums"]
 
 _SPLIT = 134217729.0  # 2^27 + 1, Dekker's splitter for 53-bit significands
 
@@ -44,6 +44,39 @@ def two_sum(a, b):
     s = np.add(a, b)
     bb = s - a
     return s, (a - (s - bb)) + (b - bb)
+
+
+def dot2(A, x):
+    """``A @ x`` as if computed in twice the working precision (Ogita, Rump & Oishi 2005,
+    Dot2, with a pairwise TwoSum tree): the products split exactly by TwoProduct, their
+    sum by TwoSum level by level, the error terms added in float64.  Returns ``(hi, lo)``
+    with ``hi + lo`` within about ``u |A x| + n u^2 |A| |x|`` of the exact value.
+
+    Parameters
+    ----------
+    A : numpy.ndarray, (k, n)
+    x : numpy.ndarray, (n,)
+
+    Returns
+    -------
+    tuple of numpy.ndarray, each (k,)
+
+    Examples
+    --------
+    >>> A = np.array([[1e16, 1.0, -1e16]])
+    >>> hi, lo = dot2(A, np.array([1.0, 1.0, 1.0]))
+    >>> float((A @ np.ones(3))[0]), float(hi[0] + lo[0])
+    (0.0, 1.0)
+    """
+    p, e = two_prod(np.asarray(A, dtype=np.float64), np.asarray(x, dtype=np.float64))
+    lo = e.sum(axis=1)
+    while p.shape[1] > 1:
+        if p.shape[1] % 2:
+            p = np.concatenate([p, np.zeros((p.shape[0], 1))], axis=1)
+        p, err = two_sum(p[:, 0::2], p[:, 1::2])
+        lo = lo + err.sum(axis=1)
+    hi, err = two_sum(p[:, 0], lo)
+    return hi, err
 
 
 def _split(a):

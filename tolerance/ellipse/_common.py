@@ -63,10 +63,11 @@ class _Scaled:
     ``x^2, xy, y^2, x, y, 1`` (accumulated block by block).
     """
 
-    def __init__(self, x, y, m=(0.0, 0.0), s=1.0):
+    def __init__(self, x, y, m=(0.0, 0.0), s=1.0, points=None):
         self.x, self.y, self.m, self.s = x, y, m, s
         self.n = len(x)
-        self._S = self._q = None
+        self._S = self._q = self._lo = None
+        self._points = points
 
     @classmethod
     def from_points(cls, p):
@@ -88,7 +89,27 @@ class _Scaled:
         sc = math.sqrt(ss)
         x *= 1.0 / sc
         y *= 1.0 / sc
-        return cls(x, y, (mx, my), sc)
+        return cls(x, y, (mx, my), sc, p)
+
+    def lo(self):
+        """``(xl, yl)``: what the float coordinates miss of the exact scaled points,
+        ``(p - m) / s = x + xl`` to about ``u^2 |x|`` (``m``, ``s`` the floats the fit maps
+        back with).  ``p - m`` exactly by TwoSum, ``x s`` by TwoProduct, and their
+        difference is exact (Sterbenz).  Zeros when the original points are not kept (the
+        scaled points were given)."""
+        if self._lo is None:
+            if self._points is None:
+                z = np.zeros(self.n)
+                self._lo = (z, z)
+            else:
+                from reference.solvers._compensated import two_prod, two_sum
+                out = []
+                for j, q in enumerate((self.x, self.y)):
+                    t, e = two_sum(self._points[:, j], -self.m[j])
+                    hp, he = two_prod(q, self.s)
+                    out.append(((t - hp) + (e - he)) / self.s)
+                self._lo = tuple(out)
+        return self._lo
 
     @classmethod
     def of(cls, q):

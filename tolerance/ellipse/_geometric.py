@@ -33,7 +33,8 @@ import numpy as np
 
 from ._algebraic import _fit_direct, _fit_hyper
 from ._common import _CHUNK, EllipseFitError, _Scaled
-from ._conic import _distance_xy, _wrap_angle, conic_to_geometric, geometric_to_conic
+from ._conic import (_distance_xy, _foot_first_quadrant, _wrap_angle, conic_to_geometric,
+                     geometric_to_conic)
 
 
 def _geom_params_from_conic(v):
@@ -43,36 +44,123 @@ def _geom_params_from_conic(v):
     return np.array([g.center[0], g.center[1], g.semi_axes[0], g.semi_axes[1], g.angle])
 
 
+def _rows(x, y, p):
+    """Signed orthogonal distances ``d`` (m,) and Jacobian rows ``J`` (5, m) of the points
+    ``(x, y)`` (one block) at parameters ``p``."""
+    h, k, a, b, t = p
+    c, s = math.cos(t), math.sin(t)
+    d, foot = _distance_xy(x, y, (h, k), (a, b), t, return_foot=True)
+    # foot in the local frame -> parameter angle and outward unit normal
+    fx, fy = foot[:, 0] - h, foot[:, 1] - k
+    fu = c * fx + s * fy
+    fw = c * fy - s * fx
+    cu, sw = fu / a, fw / b                      # cos t_i, sin t_i
+    nu, nw = cu / a, sw / b                      # gradient of (u/a)^2 + (w/b)^2, halved
+    nn = np.hypot(nu, nw)
+    nu /= nn
+    nw /= nn
+    return d, _jacobian(c, s, fu, fw, cu, sw, nu, nw)
+
+
 def _geom_normal_eqs(data, p):
     """Cost sum d_i^2, J^T J and J^T d of the orthogonal residuals at parameters p,
     accumulated block by block (J is never stored whole)."""
-    h, k, a, b, t = p
-    c, s = math.cos(t), math.sin(t)
     cost, JTJ, g = 0.0, np.zeros((5, 5)), np.zeros(5)
     for i in range(0, data.n, _CHUNK):
-        x = data.x[i:i + _CHUNK]
-        y = data.y[i:i + _CHUNK]
-        d, foot = _distance_xy(x, y, (h, k), (a, b), t, return_foot=True)
-        # foot in the local frame -> parameter angle and outward unit normal
-        fx, fy = foot[:, 0] - h, foot[:, 1] - k
-        fu = c * fx + s * fy
-        fw = c * fy - s * fx
-        cu, sw = fu / a, fw / b                      # cos t_i, sin t_i
-        nu, nw = cu / a, sw / b                      # gradient of (u/a)^2 + (w/b)^2, halved
-        nn = np.hypot(nu, nw)
-        nu /= nn
-        nw /= nn
-        # d_i = n . (p_i - x(t_i)); dd/dq = -n . dx/dq at fixed t_i (foot optimality);
-        # dx/d angle = R'(angle)(a cos, b sin): (-fw, fu) in the local frame
-        J = np.empty((5, len(x)))
-        J[0] = -(c * nu - s * nw)
-        J[1] = -(s * nu + c * nw)
-        J[2] = -nu * cu
-        J[3] = -nw * sw
-        J[4] = nu * fw - nw * fu
+        d, J = _rows(data.x[i:i + _CHUNK], data.y[i:i + _CHUNK], p)
         cost += float(d @ d)
         JTJ += J @ J.T
         g += J @ d
+    return cost, JTJ, g
+
+
+def _acceleration(data, p, step, rows, A, lam, Ds):
+    """Geodesic acceleration of the Levenberg-Marquardt step ``step`` (Transtrum & Sethna
+    2012, "Improvements to the Levenberg-Marquardt algorithm for nonlinear least-squares
+    minimization", eq. 15): the second directional derivative of the residuals
+    ``r_vv = (2/h) ((d(p + h v) - d(p)) / h - J v)`` (``h = 0.1``), and the acceleration
+    ``a = -(J^T J + lam D^2)^-1 J^T r_vv`` (in the scaled variables of ``A``); ``rows`` is
+    ``(d, J)`` at ``p``.  Returns ``a`` in the parameters' units."""
+    d0, J0 = rows
+    hh = 0.1
+    q = p + hh * step
+    d1 = _distance_xy(data.x, data.y, (q[0], q[1]), (q[2], q[3]), q[4])
+    rvv = (2.0 / hh) * ((d1 - d0) / hh - step @ J0)
+    return np.linalg.solve(A + lam * np.eye(5), -(J0 @ rvv) / Ds) / Ds
+
+
+def _jacobian(c, s, fu, fw, cu, sw, nu, nw):
+    """Rows ``dd_i/dq`` (5, m) from the feet ``(fu, fw)`` in the ellipse's frame,
+    ``(cu, sw) = (cos t_i, sin t_i)`` and the outward unit normal ``(nu, nw)`` there."""
+    # d_i = n . (p_i - x(t_i)); dd/dq = -n . dx/dq at fixed t_i (foot optimality);
+    # dx/d angle = R'(angle)(a cos, b sin): (-fw, fu) in the local frame
+    J = np.empty((5, len(fu)))
+    J[0] = -(c * nu - s * nw)
+    J[1] = -(s * nu + c * nw)
+    J[2] = -nu * cu
+    J[3] = -nw * sw
+    J[4] = nu * fw - nw * fu
+    return J
+
+
+def _geom_normal_eqs_compensated(data, p):
+    """:func:`_geom_normal_eqs` with the residuals computed beyond float64: the exact
+    scaled points ``x + xl`` (:meth:`._common._Scaled.lo`), ``p_i - (h, k)`` by TwoSum and
+    its rotation into the ellipse's frame by TwoProduct (``(u, w)`` as two-float sums), the
+    foot ``(a cos t_i, b sin t_i)`` from Eberly's float iteration on the leading parts,
+    moved exactly onto the ellipse (``(cos t, sin t)`` divided by ``sqrt(cos^2 + sin^2)``,
+    the square's excess from TwoProduct), and ``d_i = n_i . (p_i - x(t_i))`` from the
+    differences of the leading parts (exact near the curve) plus the trailing ones.  The
+    distance is stationary in ``t_i`` at the foot, so the float foot costs only its square:
+    ``d_i`` is correct to a few ``u |d_i|`` plus ``u^2 R`` (float64: ``u R``, ``R`` the
+    magnitude of the coordinates).  The Jacobian stays float64 (it sets the rate, not the
+    fixed point, of Gauss-Newton).  Returns ``(cost, J^T J, J^T d)``."""
+    from reference.solvers._compensated import dot2, two_prod, two_sum
+    h, k, a, b, t = p
+    parts = []
+    c, s = math.cos(t), math.sin(t)
+    swap = b > a
+    xlo, ylo = data.lo()
+    cost, JTJ, g = 0.0, np.zeros((5, 5)), np.zeros(5)
+    for i in range(0, data.n, _CHUNK):
+        sl = slice(i, i + _CHUNK)
+        xh, xl = two_sum(data.x[sl], -h)
+        yh, yl = two_sum(data.y[sl], -k)
+        xl = xl + xlo[sl]
+        yl = yl + ylo[sl]
+        p1, e1 = two_prod(c, xh)
+        p2, e2 = two_prod(s, yh)
+        uh, e3 = two_sum(p1, p2)
+        ul = ((e1 + e2) + e3) + (c * xl + s * yl)
+        p1, e1 = two_prod(c, yh)
+        p2, e2 = two_prod(s, xh)
+        wh, e3 = two_sum(p1, -p2)
+        wl = ((e1 - e2) + e3) + (c * yl - s * xl)
+        if swap:   # Eberly's foot wants the major axis first
+            g1, g0 = _foot_first_quadrant(b, a, np.abs(wh), np.abs(uh))
+        else:
+            g0, g1 = _foot_first_quadrant(a, b, np.abs(uh), np.abs(wh))
+        cu, sw = np.copysign(g0, uh) / a, np.copysign(g1, wh) / b
+        q0, r0 = two_prod(cu, cu)
+        q1, r1 = two_prod(sw, sw)
+        sq, es = two_sum(q0, q1)
+        half = 0.5 * ((sq - 1.0) + ((es + r0) + r1))    # (cos^2 + sin^2 - 1) / 2
+        fu, fue = two_prod(a, cu)
+        fw, fwe = two_prod(b, sw)
+        du = (uh - fu) + ((ul - fue) + fu * half)
+        dw = (wh - fw) + ((wl - fwe) + fw * half)
+        nu, nw = b * cu, a * sw
+        nn = np.hypot(nu, nw)
+        nu /= nn
+        nw /= nn
+        d = nu * du + nw * dw
+        J = _jacobian(c, s, fu, fw, cu, sw, nu, nw)
+        cost += float(d @ d)
+        JTJ += J @ J.T
+        gh, gl = dot2(J, d)
+        parts.append(gh)
+        parts.append(gl)
+    g = np.array([math.fsum(q[j] for q in parts) for j in range(5)])
     return cost, JTJ, g
 
 
@@ -80,6 +168,10 @@ _U = 2.0 ** -53          # unit roundoff of float64
 #: the first-order test: every scaled gradient component within this many times its
 #: rounding bound (see :func:`_stationarity`)
 GRADIENT_TOL = 64.0
+#: compensated refinement (:func:`_refine`) when the float64 floor of the parameters,
+#: :func:`_floor`, exceeds this many ``u R``; at most ``REFINE_STEPS`` steps
+REFINE_FLOOR = 1024.0
+REFINE_STEPS = 4
 
 
 def _magnitude(data, p):
@@ -104,6 +196,12 @@ def _stationarity(data, p, cost, JTJ, g):
     with np.errstate(divide="ignore", invalid="ignore"):
         gam = np.where(col > 0, np.abs(g) / bound, 0.0)
     return float(np.max(gam))
+
+
+#: geodesic acceleration (:func:`_acceleration`) from this iteration on: the fits that
+#: need more are in a curved valley (short arcs: 174 iterations for a 30-degree arc
+#: without, 28 with)
+ACCELERATE_AFTER = 8
 
 
 def _lm(data, p, max_iter, lam=1e-3):
@@ -146,7 +244,7 @@ def _lm(data, p, max_iter, lam=1e-3):
             break
         # the cost's own rounding: each d_i is computed within a few u R
         level = 64 * _U * (cost + math.sqrt(max(cost, 0.0) * data.n) * R)
-        accepted = False
+        accepted, rows = False, None
         for _ in range(60):
             try:
                 z = np.linalg.solve(A + lam * np.eye(5), -gs)
@@ -156,6 +254,15 @@ def _lm(data, p, max_iter, lam=1e-3):
                 lam, nu = max(lam, 1e-12) * nu, nu * 2
                 continue
             step = z / Ds
+            if nit >= ACCELERATE_AFTER:
+                if rows is None:
+                    rows = _rows(data.x, data.y, p)
+                acc = _acceleration(data, p, step, rows, A, lam, Ds)
+                if not 2 * np.linalg.norm(acc * Ds) <= 0.75 * np.linalg.norm(z):
+                    lam, nu = max(lam, 1e-12) * nu, nu * 2
+                    continue
+                step = step + 0.5 * acc
+                z = step * Ds
             pn = p + step
             if pn[2] <= 0 or pn[3] <= 0:
                 lam, nu = max(lam, 1e-12) * nu, nu * 2
@@ -182,6 +289,61 @@ def _lm(data, p, max_iter, lam=1e-3):
         return p, nit, f"converged: {why}; first-order test gamma = {gam:.3g}", True
     return p, nit, (f"not converged: {why}; first-order test fails, gamma = {gam:.3g} > "
                     f"{GRADIENT_TOL:g}"), False
+
+
+def _floor(data, JTJ):
+    """``n / lambda_min(J^T J)`` with the angle's column in units of the semi-major axis
+    (``a J_angle``): the float64 floor of the parameters in units of ``u R``, as for the
+    LS circle (the float gradient resolves ``u |J_j| sqrt(n) R``; full ellipses 1 to 10,
+    30-degree arcs 1e6)."""
+    w = np.linalg.eigvalsh(JTJ)
+    return data.n / float(w[0]) if w[0] > 0 else math.inf
+
+
+def _refine(data, p, max_steps=REFINE_STEPS):
+    """Gauss-Newton steps with compensated residuals (:func:`_geom_normal_eqs_compensated`)
+    from the float64 fixed point ``p``: the undamped step ``-(J^T J)^+ J^T d`` (Moré's
+    column scaling), taken while the compensated cost does not grow beyond its rounding
+    level ``64 u cost``, until the step is at the rounding level of the parameters (``4 u
+    R``, the angle ``4 u``) or stops shrinking, at most ``max_steps``.  Returns ``(p, cost,
+    JTJ, g, steps)`` with the normal equations (compensated) at the returned ``p``."""
+    cost, JTJ, g = _geom_normal_eqs_compensated(data, p)
+    prev, steps = math.inf, 0
+    for _ in range(max_steps):
+        D = np.sqrt(np.maximum(np.diag(JTJ), 0.0))
+        Ds = np.where(D > 0, D, 1.0)
+        z = np.linalg.lstsq(JTJ / np.outer(Ds, Ds), -g / Ds, rcond=1e-15)[0]
+        step = z / Ds
+        R = _magnitude(data, p)
+        size = float(np.linalg.norm(z))
+        if np.all(np.abs(step) <= np.array([R, R, R, R, 1.0]) * 4 * _U) or size > 0.5 * prev:
+            break
+        pn = p + step
+        if not np.all(np.isfinite(pn)) or pn[2] <= 0 or pn[3] <= 0:
+            break
+        cn, JTJn, gn = _geom_normal_eqs_compensated(data, pn)
+        if cn > cost * (1 + 64 * _U):
+            break
+        p, cost, JTJ, g, prev, steps = pn, cn, JTJn, gn, size, steps + 1
+    return p, cost, JTJ, g, steps
+
+
+def _refined(data, p, msg):
+    """The float64 optimum ``p`` refined by :func:`_refine` when its floor
+    (:func:`_floor`) is above ``REFINE_FLOOR``; ``converged`` is the first-order test on
+    the compensated gradient at the returned point.  Returns ``(p, msg, converged)``."""
+    _, JTJ, _ = _geom_normal_eqs(data, p)
+    Ja = JTJ.copy()
+    Ja[4, :] /= p[2]
+    Ja[:, 4] /= p[2]
+    if _floor(data, Ja) <= REFINE_FLOOR:
+        return p, msg, True
+    p, cost, JTJ, g, steps = _refine(data, p)
+    gam = _stationarity(data, p, cost, JTJ, g)
+    ok = gam <= GRADIENT_TOL
+    return p, (f"{'converged' if ok else 'not converged'}: {msg.split(': ', 1)[1]}; then "
+               f"{steps} Gauss-Newton steps with compensated residuals, first-order test "
+               f"gamma = {gam:.3g}"), ok
 
 
 def _fit_geometric(q, *, start=None, max_iter=100):
@@ -222,6 +384,8 @@ def _fit_geometric(q, *, start=None, max_iter=100):
         p, nit, msg, converged = _lm(data, p, max_iter, lam=1e-6)
     else:
         p, nit, msg, converged = _lm(data, p, max_iter)
+    if converged:
+        p, msg, converged = _refined(data, p, msg)
     h, k, a, b, t = p
     if b > a:
         a, b, t = b, a, t + math.pi / 2
