@@ -220,3 +220,53 @@ def test_deviation_map_about_the_mz_zone(sphere_report):
     assert dev.max() - dev.min() == pytest.approx(r.max() - r.min(), rel=1e-9)
     assert dev.max() - dev.min() == pytest.approx(e["form"], rel=1e-6)
     assert np.all((0 <= lon) & (lon < 360)) and np.all(np.abs(lat) <= 90)
+
+
+def _cylinder_report(heights):
+    """A constructed cylinder report: points on the radius-5 cylinder about z at
+    ``heights`` (a picture of the references, no solver)."""
+    t = np.linspace(0, 2 * np.pi, len(heights), endpoint=False)
+    pts = reference.validate_points(np.c_[5 * np.cos(t), 5 * np.sin(t), heights], dim=3)
+    res = {"LS": _cyl("certified", 0, 0, method="LS"), "MZ": _cyl("undecided", 0.001, 0.0062),
+           "MC": _cyl("undecided", 5.001, 5.003, method="MC")}
+    return element_full_report("cylinder", pts, res, tolerance="0.01", meta={"operator": "X"})
+
+
+def _axis_labels(page):
+    import re
+
+    svg = page[page.index('<svg id="deviation-map"'):]
+    return [float(x) for x in re.findall(r'text-anchor="end">([^<]*)</text>', svg)]
+
+
+def test_deviation_map_ticks_are_round_values():
+    # positions from -4.758 to 5.029: the ticks are the multiples of 2 inside (the old
+    # labels were the ends and the middle, 0.1355 here)
+    page = _cylinder_report(np.linspace(-4.758, 5.029, 40)).to_html()
+    assert _axis_labels(page) == [-4.0, -2.0, 0.0, 2.0, 4.0]
+    # every point at one height (a ring): no round step resolves it, the ends are shown
+    assert _axis_labels(_cylinder_report(np.full(12, 1e17)).to_html()) == [1e17, 1e17]
+
+
+def test_cylinder_html_in_headless_chromium(tmp_path):
+    from tests.cli_helpers import print_in_chromium
+
+    if shutil.which("chromium") is None or shutil.which("pdfinfo") is None:
+        pytest.skip("chromium or pdfinfo not installed (Debian packages chromium, "
+                    "poppler-utils)")
+    page = tmp_path / "c.html"
+    page.write_text(_cylinder_report(np.linspace(0, 10, 80)).to_html(), encoding="utf-8")
+    out = tmp_path / "c.pdf"
+    assert print_in_chromium(page, out) == 0
+    info = subprocess.run(["pdfinfo", str(out)], capture_output=True, text=True, check=True)
+    # the content is about 1.5 A4 pages at the circle report's text sizes (docs/cli.md)
+    assert "Pages:           2" in info.stdout
+    import re
+
+    box = subprocess.run(["pdftotext", "-bbox", str(out), "-"], capture_output=True,
+                         text=True, check=True).stdout
+    # every word inside the page's right margin (14 mm of 210): the references table, its
+    # coordinates at full precision in their own columns, fits the width
+    right = [float(x) for x in re.findall(r'xMax="([0-9.]+)"', box)]
+    assert right and max(right) <= (210 - 13) / 25.4 * 72
+    assert "undecided:" in box or "undecided" in box

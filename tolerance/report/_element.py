@@ -16,7 +16,7 @@ import math
 from ._json import _input_sha, json_safe
 from ._rounding import fixed_point
 
-__all__ = ["element_report", "format_element_report", "ELEMENTS"]
+__all__ = ["element_report", "format_element_report", "contacts_text", "ELEMENTS"]
 
 #: element -> (name of its form deviation, ISO reference)
 ELEMENTS = {
@@ -135,6 +135,26 @@ def _num(x, d) -> str:
     return fixed_point(x, d)
 
 
+def contacts_text(refs) -> list[str]:
+    """``"MZ outer [..] inner [..]"``, ``"MC [..]"``: the contacts of every evaluated
+    reference of the document's ``references`` (0-based indices, input order).
+
+    Examples
+    --------
+    >>> contacts_text({"MZ": {"evaluated": True, "contacts": {"outer": [0], "inner": [2]}},
+    ...                "MC": {"evaluated": True, "contacts": [0, 1]},
+    ...                "LS": {"evaluated": True}})
+    ['MZ outer [0] inner [2]', 'MC [0, 1]']
+    """
+    out = []
+    for name, e in refs.items():
+        c = e.get("contacts")
+        if e["evaluated"] and c:
+            out.append(f"{name} outer {c['outer']} inner {c['inner']}" if isinstance(c, dict)
+                       else f"{name} {c}")
+    return out
+
+
 def format_element_report(report: dict) -> str:
     """The human-readable table of a sphere, cylinder or cone report.
 
@@ -191,12 +211,7 @@ def format_element_report(report: dict) -> str:
     lines = [head, ""] + ["  ".join(r[i].ljust(widths[i]) if i in (0, 5) else
                                     r[i].rjust(widths[i]) for i in range(6)).rstrip()
                           for r in rows]
-    cont = []
-    for name, e in refs.items():
-        c = e.get("contacts")
-        if e["evaluated"] and c:
-            cont.append(f"{name} outer {c['outer']} inner {c['inner']}" if isinstance(c, dict)
-                        else f"{name} {c}")
+    cont = contacts_text(refs)
     if cont:
         lines += ["", "contacts (0-based, input order): " + "; ".join(cont)]
     notes = list(report["notes"])

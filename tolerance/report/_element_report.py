@@ -38,11 +38,13 @@ from reference import Verdict
 from ._circle import _environment, _resolution
 from ._decision import (NOT_PROVED, UNIT_DEFINITIONS, UNIT_SYMBOLS, Decision, _unit,
                         check_limits, classify, unit_factor)
-from ._element import ELEMENTS, element_report, format_element_report
-from ._flat_plot import colour
-from ._flat_report import FlatReport, _check_digits, _length, numerical_uncertainty
+from ._element import ELEMENTS, contacts_text, element_report, format_element_report
+from ._flat_plot import _ticks, colour
+from ._flat_report import (FlatReport, _check_digits, _length, header_table, notes_section,
+                           numerical_uncertainty, provenance_section, verification_section,
+                           warnings_section)
 from ._flat_report import _decision_rows as _flat_decision_rows, _to_json as _flat_to_json
-from ._html import _CSS, APPROVAL_ROLES, _e, _fill, _float_repr
+from ._html import APPROVAL_ROLES, _e, approval_section, page_start
 from ._meta import check_meta
 from ._rounding import _ROUNDING_RULE
 from ._text import meta_lines
@@ -411,15 +413,6 @@ def element_full_report(element, points, results, *, notes=(), raw=None, units="
 
 # ---------------------------------------------------------------------------- shared rows
 
-def _bracket(e):
-    """``(lower, upper)`` the entry proves on its own quantity, or ``None``."""
-    ver = e.get("verification") or {}
-    lo, hi = ver.get("lower_bound"), ver.get("upper_bound")
-    if e.get("bounds"):
-        lo, hi = e["bounds"]
-    return None if lo is None or hi is None else (lo, hi)
-
-
 def _bracket_what(element, name) -> str:
     form = ELEMENTS[element][0]
     return {"MZ": f"minimum-zone {form}", "MC": "minimum circumscribed radius",
@@ -534,13 +527,13 @@ def _caption(report, name) -> str:
               "proved).")
 
 
-def _svg(report, data, W=180.0, H=80.0) -> str:
+def _svg(report, data, W=180.0, H=62.0) -> str:
     name, dev, x, y, ylabel = data
     lo, hi = float(dev.min()), float(dev.max())
     span = hi - lo if hi > lo else 1.0
     y0, y1 = float(y.min()), float(y.max())
     ys = y1 - y0 if y1 > y0 else 1.0
-    L, R, T, B = 16.0, 24.0, 4.0, 12.0
+    L, R, T, B = 16.0, 30.0, 4.0, 12.0
     pw, ph = W - L - R, H - T - B
 
     def X(v):
@@ -556,9 +549,11 @@ def _svg(report, data, W=180.0, H=80.0) -> str:
     for k in range(0, 361, 90):
         out.append(f'<text x="{X(k):.2f}" y="{T + ph + 4:.2f}" font-size="2.6" '
                    f'text-anchor="middle">{k}</text>')
-    for v in (y0, 0.5 * (y0 + y1), y1):
-        out.append(f'<text x="{L - 1:.2f}" y="{Y(v) + 0.9:.2f}" font-size="2.6" '
-                   f'text-anchor="end">{v + 0.0:.4g}</text>')
+    for v, w in _ticks(y0, y1, 1.0)[0]:  # round values
+        out.append(f'<line x1="{L - 0.8:.2f}" y1="{Y(w):.2f}" x2="{L:.2f}" y2="{Y(w):.2f}" '
+                   'stroke="#000" stroke-width="0.2"/>')
+        out.append(f'<text x="{L - 1.2:.2f}" y="{Y(w) + 0.9:.2f}" font-size="2.6" '
+                   f'text-anchor="end">{v + 0.0:g}</text>')
     out.append(f'<text x="{L + pw / 2:.2f}" y="{H - 2:.2f}" font-size="2.8" '
                'text-anchor="middle">'
                + ("longitude / deg" if report.element == "sphere" else "angle about the axis / deg")
@@ -583,92 +578,83 @@ def _svg(report, data, W=180.0, H=80.0) -> str:
 
 # ---------------------------------------------------------------------------- HTML
 
+def _reference_rows(report: ElementReport) -> list[str]:
+    """The rows of the references table: one column per coordinate (an axis: the point,
+    its direction below it), the size (radius; the MZ's inner and outer radii; a cone's
+    distance and apex angle), the form, the verdict with its meaning.  The proved
+    brackets are in the verification table, unrounded."""
+    el = report.element
+    rows = []
+    for name, e in report.document["references"].items():
+        if not e["evaluated"]:
+            rows.append(f"<tr><td class='ref'><b>{_e(name)}</b></td>"
+                        + "<td class='num'>-</td>" * 5
+                        + f"<td>not evaluated: {_e(e['reason'])}</td></tr>")
+            continue
+        if "center" in e:
+            cells = [_e(report.fmt(c)) for c in e["center"]]
+        else:
+            cells = [f"{_e(report.fmt(p))}<br><span class='small'>{d + 0.0:.9f}</span>"
+                     for p, d in zip(e["axis"]["point"], e["axis"]["direction"])]
+        if "half_angle_degrees" in e:
+            size = f"{_e(report.fmt(e['distance']))}<br>{e['apex_angle_degrees']:.6f}\u00b0"
+        elif "radius" in e:
+            size = _e(report.fmt(e["radius"]))
+        else:
+            size = f"{_e(report.fmt(e['r_inner']))}<br>{_e(report.fmt(e['r_outer']))}"
+        verdict = e.get("verdict") or "n/a"
+        rows.append(
+            f"<tr><td class='ref'><b>{_e(name)}</b></td>"
+            + "".join(f"<td class='num'>{c}</td>" for c in cells)
+            + f"<td class='num'>{size}</td><td class='num'>{_e(report.fmt_form(e['form']))}"
+            f"</td><td><span class='{_e(verdict.split()[0])}'>{_e(verdict)}</span>: "
+            f"{_e(verdict_meaning(e.get('verdict'), e.get('bounds')))}</td></tr>")
+    return rows
+
+
+#: the 3-D element page: the references table's columns sized for one A4 page
+_ELEMENT_CSS = ("#references td.num { font-size: 7.5pt; padding: 0.5mm 0.8mm; }"
+                "#verification td.num { white-space: normal; word-break: break-all; "
+                "width: 38mm; } #verification td.num .small { word-break: normal; }"
+                "#verification td:nth-child(3) { width: 15mm; }")
+
+
+#: the form's name with a soft hyphen (a narrow column may break it there)
+_SHY = {"sphere": "Spheri&shy;city", "cylinder": "Cylin&shy;dricity", "cone": "Coni&shy;city"}
+
+
 def _to_html(report: ElementReport) -> str:
     doc = report.document
     el, form = report.element, report.form_name
     unit, form_unit = UNIT_SYMBOLS[report.units], UNIT_SYMBOLS[report.form_units]
     title = f"{form.capitalize()} evaluation report"
-    out: list[str] = []
+    out = page_start(title, doc["source"], _ELEMENT_CSS)
     w = out.append
-    w("<!DOCTYPE html>")
-    w('<html lang="en">')
-    w("<head>")
-    w('<meta charset="utf-8">')
-    w(f"<title>{_e(title)} \u2013 {_e(doc['source'] or 'points')}</title>")
-    w(f"<style>{_CSS}#references td.num {{ white-space: normal; word-break: break-all; }}"
-      "</style>")
-    w("</head>")
-    w("<body>")
     w(f"<h1>{_e(title)} <span class='small'>{_e(doc['standard'])}: least-squares, minimum "
       f"zone, circumscribed and inscribed {_e(el)}s; every zone checked by a solver-free "
       "verifier (the computation verdicts concern the points, not the part)</span></h1>")
-    w('<table class="meta" id="header">')
-    pts = f"{doc['n_points']} ({_e(doc['exact_input'])}"
-    if report.resolution:
-        pts += f"; finest reading resolution {_e(report.resolution)} {_e(unit)}"
-    pts += ")"
-    w(f"<tr><th>Part / drawing</th><td>{_fill(report.part)}</td>"
-      f"<th>Date</th><td>{_fill(report.date)}</td></tr>")
-    w(f"<tr><th>Element</th><td>{_e(el)}</td><th>Points</th><td>{pts}</td></tr>")
-    w(f'<tr><th>Source</th><td class="mono" colspan="3">{_e(doc["source"] or "(not given)")}'
-      "</td></tr>")
-    w(f'<tr><th>Input SHA-256</th><td class="mono" colspan="3">{_e(doc["input_sha256"])}'
-      "</td></tr>")
-    w(f'<tr><th>Units</th><td colspan="3" id="units">input {_e(unit)} (centres, axes, radii '
-      f"and the certificates, as given: no conversion inside a certificate); {_e(form)} in "
-      f"{_e(form_unit)}" + ("" if report.units == report.form_units else
-                             f", converted exactly ({_e(UNIT_DEFINITIONS)})") + "</td></tr>")
-    extra = [(k, v) for k, v in report.meta if k != "part"]
-    for i in range(0, len(extra), 2):
-        pair = extra[i:i + 2]
-        span = "" if len(pair) == 2 else ' colspan="3"'
-        w('<tr class="meta-entry">' + "".join(
-            f"<th>{_e(k.capitalize())}</th><td{span}>{_e(v)}</td>" for k, v in pair) + "</tr>")
-    w("</table>")
-    if report.warnings:
-        w('<section id="warnings"><h2>Warnings</h2><ul>'
-          + "".join(f"<li><b>{_e(x)}</b></li>" for x in report.warnings) + "</ul></section>")
+    out += header_table(report, "centres, axes, radii and the certificates", form)
+    out += warnings_section(report.warnings)
 
     w("<section>")
     w(f"<h2>Reference {_e(el)}s</h2>")
     w('<table id="references">')
-    where = "Centre (x, y, z)" if el == "sphere" else "Axis point (x, y, z) / direction"
-    size = "Radius" if el != "cone" else "Distance s / apex angle"
-    w(f"<tr><th>Reference</th><th>{where}</th><th>{size}</th><th>{_e(form.capitalize())}</th>"
-      "<th>Proved bracket [lower, upper]</th><th>Computation: verdict and its meaning</th></tr>")
-    w(f'<tr class="units"><th>unit</th><th>{_e(unit)}</th><th>{_e(unit)}'
-      + (" / deg" if el == "cone" else "") + f"</th><th>{_e(form_unit)}</th>"
-      f"<th>{_e(unit)}</th><th></th></tr>")
-    for name, e in doc["references"].items():
-        if not e["evaluated"]:
-            w(f"<tr><td class='ref'><b>{_e(name)}</b></td>" + "<td class='num'>-</td>" * 4
-              + f"<td>not evaluated: {_e(e['reason'])}</td></tr>")
-            continue
-        if "center" in e:
-            pos = "(" + ", ".join(report.fmt(c) for c in e["center"]) + ")"
-        else:
-            pos = ("(" + ", ".join(report.fmt(c) for c in e["axis"]["point"]) + ") / ("
-                   + ", ".join(f"{c + 0.0:.9f}" for c in e["axis"]["direction"]) + ")")
-        if "half_angle_degrees" in e:
-            sz = f"{report.fmt(e['distance'])} / {e['apex_angle_degrees']:.6f}"
-        else:
-            sz = report.fmt(e["radius"]) if "radius" in e else "-"
-        br = _bracket(e)
-        br_text = ("-" if br is None or e.get("verdict") is None else
-                   f"{_bracket_what(el, name)}: [{_float_repr(br[0])}, {_float_repr(br[1])}]")
-        verdict = e.get("verdict") or "n/a"
-        w(f"<tr><td class='ref'><b>{_e(name)}</b></td><td class='num'>{_e(pos)}</td>"
-          f"<td class='num'>{_e(sz)}</td><td class='num'>{_e(report.fmt_form(e['form']))}</td>"
-          f"<td class='num'>{_e(br_text)}</td><td><span class='{_e(verdict.split()[0])}'>"
-          f"{_e(verdict)}</span>: {_e(verdict_meaning(e.get('verdict'), e.get('bounds')))}"
-          "</td></tr>")
+    what = ("Centre" if el == "sphere" else
+            "Axis point<br><span class='small'>direction</span>")
+    size = ("Distance s<br><span class='small'>apex angle</span>" if el == "cone" else
+            "Radius<br><span class='small'>MZ: inner, outer</span>")
+    w(f"<tr><th>Ref.</th>" + "".join(f"<th>{what} {a}</th>" for a in "xyz")
+      + f"<th>{size}</th><th>{_SHY[el]}</th>"
+      "<th>Computation: verdict and its meaning</th></tr>")
+    w('<tr class="units"><th>unit</th>' + f"<th>{_e(unit)}</th>" * 4
+      + f"<th>{_e(form_unit)}</th><th></th></tr>")
+    out += _reference_rows(report)
     w("</table>")
     w(f'<p class="small">{_e(form.capitalize())}: the peak-to-valley orthogonal deviation of '
-      "the points from each reference (LS: about the fit; MZ: the width of the zone). The "
-      "brackets are the verifier's rigorous bounds, unrounded (a bound rounded to nearest "
-      f"would no longer bracket the optimum); lengths in {_e(unit)} to {report.decimals} "
-      f"decimals, the {_e(form)} in {_e(form_unit)} to {report.form_decimals} (rule under "
-      "Provenance).</p>")
+      "the points from each reference (LS: about the fit; MZ: the width of the zone). "
+      f"Lengths in {_e(unit)} to {report.decimals} decimals, the {_e(form)} in "
+      f"{_e(form_unit)} to {report.form_decimals} (rule under Provenance); the proved "
+      "brackets, unrounded, under Verification.</p>")
     w("</section>")
 
     d = report.decision
@@ -692,67 +678,26 @@ def _to_html(report: ElementReport) -> str:
     else:
         w(_svg(report, data))
         w(f'<p class="small">{_e(_caption(report, data[0]))}</p>')
-    w("</section>")
-
-    cont = []
-    for name, e in doc["references"].items():
-        c = e.get("contacts")
-        if e["evaluated"] and c:
-            cont.append(f"{name} outer {c['outer']} inner {c['inner']}" if isinstance(c, dict)
-                        else f"{name} {c}")
+    cont = contacts_text(doc["references"])
     if cont:
-        w('<section><h2>Contact points</h2><p id="contacts" class="mono">'
-          + _e("; ".join(cont)) + "<br><span class='small'>0-based indices into the points in "
-          "input order.</span></p></section>")
-
-    w("<section>")
-    w("<h2>Verification</h2>")
-    w('<table id="verification"><tr><th>Reference</th><th>Lower bound</th><th>Upper bound</th>'
-      "<th>Slack</th><th>What was proved</th></tr>")
-    verified = [(n, e) for n, e in doc["references"].items() if e.get("verification")]
-    for n, e in verified:
-        ver = e["verification"]
-        slack = "-" if ver.get("slack") is None else f"{float(ver['slack']) + 0.0:.3g}"
-        w(f"<tr><td>{_e(n)} <span class='{_e(ver['verdict'])}'>{_e(ver['verdict'])}</span></td>"
-          f'<td class="num">{_e(_float_repr(ver.get("lower_bound")))}</td>'
-          f'<td class="num">{_e(_float_repr(ver.get("upper_bound")))}</td>'
-          f'<td class="num">{_e(slack)}</td><td>{_e(ver["reason"])}</td></tr>')
-    if not verified:
-        w("<tr><td colspan='5'>no certificate was issued</td></tr>")
-    w("</table>")
+        w('<p id="contacts"><b>Contact points</b> <span class="mono">' + _e("; ".join(cont))
+          + "</span> <span class='small'>(0-based indices into the points in input "
+          "order)</span></p>")
     w("</section>")
 
+    out += verification_section(
+        doc["references"], "Bracket: the verifier's rigorous bounds, rounded outward, shown "
+        f"unrounded (a bound rounded to nearest would no longer bracket the optimum), in "
+        f"{unit}. The verifier calls no solver and decides every comparison on the input "
+        "exactly as given.", label=lambda name: _bracket_what(el, name))
     notes = list(doc["notes"])
     for name, e in doc["references"].items():
         notes += [f"{name}: {c}" for c in e.get("caveats", ())]
-    if notes:
-        w("<section><h2>Notes</h2><ul>" + "".join(f"<li>{_e(n)}</li>" for n in notes)
-          + "</ul></section>")
-
-    w("<section>")
-    w("<h2>Provenance</h2>")
-    w('<table class="meta" id="provenance">')
-    versions = [f"tolerance {_e(report.library_version)}"] + [
-        f"{_e(k)} {_e(v)}" for k, v in report.environment]
-    w(f"<tr><th>Software</th><td>{', '.join(versions)}</td></tr>")
-    w(f"<tr><th>Methods</th><td>{_e(doc['standard'])}; LS least squares (orthogonal "
-      "distances), MZ minimum zone, MC minimum circumscribed, MI maximum inscribed</td></tr>")
-    w(f"<tr><th>Data</th><td>schema {_e(doc['schema'])}; points SHA-256 "
-      f"<span class='mono'>{_e(doc['points_sha256'])}</span></td></tr>")
-    w(f"<tr><th>Rounding</th><td>{_e(_ROUNDING_RULE)}; the JSON output "
-      "(<span class='mono'>--json</span>) keeps full precision</td></tr>")
-    w("</table>")
-    w("</section>")
-    w("<section>")
-    w("<h2>Approval</h2>")
-    w('<table class="sign">')
-    for role in APPROVAL_ROLES:
-        w(f'<tr><th class="role">{_e(role)}</th><td class="name"></td><th>Signature</th>'
-          '<td class="sig"></td><th>Date</th><td class="date"></td></tr>')
-    w("</table>")
-    w("</section>")
-    w("</body>")
-    w("</html>")
+    out += notes_section(notes)
+    out += provenance_section(
+        report, f"{_e(doc['standard'])}; LS least squares (orthogonal distances), MZ minimum "
+        "zone, MC minimum circumscribed, MI maximum inscribed")
+    out += approval_section()
     return "\n".join(out) + "\n"
 
 

@@ -67,16 +67,24 @@ def colour(t: float) -> str:
 
 def _ticks(lo: float, hi: float, factor: float, n: float = 5.0):
     """``(value in the display unit, value in the input unit)`` of round ticks in
-    ``[lo, hi]`` (input unit), about ``n`` of them."""
-    span = max(hi - lo, 1e-300)
-    step_d = nice_step(span * factor / n)
-    step = step_d / factor
-    out = []
-    j = math.ceil(lo / step - 1e-9)
-    while j * step <= hi + 1e-9 * span:
-        out.append((j * step_d + 0.0, j * step))
-        j += 1
-    return out, step_d
+    ``[lo, hi]`` (input unit), about ``n`` of them; the two ends when no round step
+    resolves the range (``lo == hi``, or a span below the float spacing of the values).
+
+    Examples
+    --------
+    >>> [v for v, _ in _ticks(-4.758, 5.029, 1.0)[0]]
+    [-4.0, -2.0, 0.0, 2.0, 4.0]
+    >>> [v for v, _ in _ticks(1e17, 1e17, 1.0)[0]]
+    [1e+17, 1e+17]
+    """
+    span = hi - lo
+    if span > 0:
+        step_d = nice_step(span * factor / n)
+        step = step_d / factor
+        j0, j1 = math.ceil(lo / step - 1e-9), math.floor(hi / step + 1e-9)
+        if 0 <= j1 - j0 <= 4 * n and (j0 - 1) * step < lo and (j1 + 1) * step > hi:
+            return [(j * step_d + 0.0, j * step) for j in range(j0, j1 + 1)], step_d
+    return [(lo * factor + 0.0, lo), (hi * factor + 0.0, hi)], max(span, 0.0) * factor
 
 
 @dataclass(frozen=True)

@@ -40,7 +40,7 @@ from ._circle import COARSE_RESOLUTION, WARNING_PREFIX, _environment, _resolutio
 from ._decision import (NOT_PROVED, UNIT_DEFINITIONS, UNIT_SYMBOLS, Decision, _unit,
                         check_limits, classify, unit_factor)
 from ._form import _PARAMS, form_report
-from ._html import _CSS, _e, _fill, _float_repr
+from ._html import _e, _fill, _float_repr, approval_section, meta_rows, page_start
 from ._meta import check_meta
 from ._rounding import (_ROUNDING_RULE, _quoted_uncertainty, decimals_for_resolution,
                         decimals_for_uncertainty, fixed_point, round_half_even)
@@ -776,6 +776,129 @@ def _plot_html(report: FlatReport, w) -> None:
     w("</section>")
 
 
+#: the references table's numbers may wrap (long coordinates)
+_NUM_WRAP = "#references td.num { white-space: normal; word-break: break-all; }"
+
+
+def warnings_section(warnings) -> list[str]:
+    """The *Warnings* section of the line, plane and 3-D element pages (none: nothing).
+
+    Examples
+    --------
+    >>> warnings_section(["short <arc>"])
+    ['<section id="warnings"><h2>Warnings</h2><ul><li><b>short &lt;arc&gt;</b></li></ul></section>']
+    """
+    if not warnings:
+        return []
+    return ['<section id="warnings"><h2>Warnings</h2><ul>'
+            + "".join(f"<li><b>{_e(x)}</b></li>" for x in warnings) + "</ul></section>"]
+
+
+def header_table(report, given, form) -> list[str]:
+    """The page's header table: part and date, source and points (with the reading
+    resolution), the input's SHA-256, the units (``given``: what is in the input's unit;
+    ``form``: the name of the form value) and the metadata.
+
+    Examples
+    --------
+    >>> import tolerance
+    >>> rep = tolerance.straightness([["0", "0"], ["1", "0.5"], ["2", "0"], ["3", "0.25"]])
+    >>> [row[:30] for row in header_table(rep, "points", "STRt")][3]
+    '<tr><th>Input SHA-256</th><td '
+    """
+    doc = report.document
+    unit, form_unit = UNIT_SYMBOLS[report.units], UNIT_SYMBOLS[report.form_units]
+    pts = f"{doc['n_points']} ({_e(doc['exact_input'])}"
+    if report.resolution:
+        pts += f"; finest reading resolution {_e(report.resolution)} {_e(unit)}"
+    pts += ")"
+    return ['<table class="meta" id="header">',
+            f"<tr><th>Part / drawing</th><td>{_fill(report.part)}</td>"
+            f"<th>Date</th><td>{_fill(report.date)}</td></tr>",
+            f'<tr><th>Source</th><td class="mono">{_e(doc["source"] or "(not given)")}</td>'
+            f"<th>Points</th><td>{pts}</td></tr>",
+            f'<tr><th>Input SHA-256</th><td class="mono" colspan="3">'
+            f'{_e(doc["input_sha256"])}</td></tr>',
+            f'<tr><th>Units</th><td colspan="3" id="units">input {_e(unit)} ({_e(given)}, as '
+            f"given: no conversion inside a certificate); {_e(form)} in {_e(form_unit)}"
+            + ("" if report.units == report.form_units else
+               f", converted exactly ({_e(UNIT_DEFINITIONS)})") + "</td></tr>",
+            *meta_rows(report.meta), "</table>"]
+
+
+def notes_section(notes) -> list[str]:
+    """The *Notes* section (no notes: nothing).
+
+    Examples
+    --------
+    >>> notes_section(["a < b"])
+    ['<section><h2>Notes</h2><ul><li>a &lt; b</li></ul></section>']
+    """
+    if not notes:
+        return []
+    return ["<section><h2>Notes</h2><ul>" + "".join(f"<li>{_e(n)}</li>" for n in notes)
+            + "</ul></section>"]
+
+
+def provenance_section(report, methods) -> list[str]:
+    """The *Provenance* section: software versions, ``methods`` (HTML), the schema and the
+    points' SHA-256, the rounding rule.
+
+    Examples
+    --------
+    >>> import tolerance
+    >>> rep = tolerance.straightness([["0", "0"], ["1", "0.5"], ["2", "0"], ["3", "0.25"]])
+    >>> provenance_section(rep, "LS, MZ")[1]
+    '<h2>Provenance</h2>'
+    """
+    doc = report.document
+    versions = [f"tolerance {_e(report.library_version)}"] + [
+        f"{_e(k)} {_e(v)}" for k, v in report.environment]
+    return ["<section>", "<h2>Provenance</h2>", '<table class="meta" id="provenance">',
+            f"<tr><th>Software</th><td>{', '.join(versions)}</td></tr>",
+            f"<tr><th>Methods</th><td>{methods}</td></tr>",
+            f"<tr><th>Data</th><td>schema {_e(doc['schema'])}; points SHA-256 "
+            f"<span class='mono'>{_e(doc['points_sha256'])}</span></td></tr>",
+            f"<tr><th>Rounding</th><td>{_e(_ROUNDING_RULE)}; the JSON output "
+            "(<span class='mono'>--json</span>) keeps full precision</td></tr>",
+            "</table>", "</section>"]
+
+
+def verification_section(refs, note, label=None) -> list[str]:
+    """The *Verification* section: each verified reference of the document ``refs`` with
+    its verdict, the proved bracket unrounded (``label(name)``, if given, names what it
+    bounds), the slack, what was proved and the arithmetic; ``note`` under the table.
+
+    Examples
+    --------
+    >>> refs = {"MZ": {"verification": {"verdict": "certified", "reason": "r < s",
+    ...         "lower_bound": 0.5, "upper_bound": 0.5, "slack": 1e-16, "arithmetic": "exact"}}}
+    >>> html = "".join(verification_section(refs, "note"))
+    >>> "\u2265 0.5<br>\u2264 0.5" in html, "r &lt; s" in html
+    (True, True)
+    """
+    out = ["<section>", "<h2>Verification</h2>",
+           '<table id="verification"><tr><th>Reference</th><th>Proved bracket on the '
+           "optimum</th><th>Slack</th><th>What was proved</th></tr>"]
+    verified = [(n, e) for n, e in refs.items() if e.get("verification")]
+    for n, e in verified:
+        ver = e["verification"]
+        slack = "-" if ver.get("slack") is None else f"{float(ver['slack']) + 0.0:.3g}"
+        what = label(n) if label is not None else ""
+        out.append(
+            f"<tr><td>{_e(n)} <span class='{_e(ver['verdict'])}'>{_e(ver['verdict'])}</span>"
+            f"</td><td class=\"num\">" + (f"<span class='small'>{_e(what)}</span><br>"
+                                           if what else "")
+            + f"\u2265 {_e(_float_repr(ver.get('lower_bound')))}<br>"
+            f"\u2264 {_e(_float_repr(ver.get('upper_bound')))}</td>"
+            f'<td class="num">{_e(slack)}</td><td>{_e(ver["reason"])}'
+            f"<br><span class='small'>arithmetic: {_e(ver.get('arithmetic', ''))}</span>"
+            "</td></tr>")
+    if not verified:
+        out.append("<tr><td colspan='4'>no certificate was issued</td></tr>")
+    return out + ["</table>", f'<p class="small">{_e(note)}</p>', "</section>"]
+
+
 def _to_html(report: FlatReport) -> str:
     std, ls_term, mz_term, what = _ISO[report.feature]
     doc = report.document
@@ -784,45 +907,12 @@ def _to_html(report: FlatReport) -> str:
     title = f"{what.capitalize()} evaluation report"
     out: list[str] = []
     w = out.append
-    w("<!DOCTYPE html>")
-    w('<html lang="en">')
-    w("<head>")
-    w('<meta charset="utf-8">')
-    w(f"<title>{_e(title)} \u2013 {_e(doc['source'] or 'points')}</title>")
-    w(f"<style>{_CSS}#references td.num {{ white-space: normal; word-break: break-all; }}"
-      "</style>")
-    w("</head>")
-    w("<body>")
+    out += page_start(title, doc["source"], _NUM_WRAP)
     w(f"<h1>{_e(title)} <span class='small'>{_e(std)} least-squares and minimum-zone "
       f"references and {_e('/'.join(names))}; the minimum zone checked by a solver-free "
       "verifier (the computation verdicts concern the points, not the part)</span></h1>")
-    w('<table class="meta" id="header">')
-    pts = f"{doc['n_points']} ({_e(doc['exact_input'])}"
-    if report.resolution:
-        pts += f"; finest reading resolution {_e(report.resolution)}"
-    pts += ")"
-    w(f"<tr><th>Part / drawing</th><td>{_fill(report.part)}</td>"
-      f"<th>Date</th><td>{_fill(report.date)}</td></tr>")
-    w(f'<tr><th>Source</th><td class="mono">{_e(doc["source"] or "(not given)")}</td>'
-      f"<th>Points</th><td>{pts}</td></tr>")
-    w(f'<tr><th>Input SHA-256</th><td class="mono" colspan="3">{_e(doc["input_sha256"])}'
-      "</td></tr>")
-    w(f'<tr><th>Units</th><td colspan="3" id="units">input {_e(unit)} (points and the '
-      f"certificates, as given: no conversion inside a certificate); {_e('/'.join(names))} "
-      f"in {_e(form_unit)}" + ("" if report.units == report.form_units else
-                                f", converted exactly ({_e(UNIT_DEFINITIONS)})")
-      + "</td></tr>")
-    extra = [(k, v) for k, v in report.meta if k != "part"]
-    for i in range(0, len(extra), 2):
-        pair = extra[i:i + 2]
-        span = "" if len(pair) == 2 else ' colspan="3"'
-        w('<tr class="meta-entry">' + "".join(
-            f"<th>{_e(k.capitalize())}</th><td{span}>{_e(v)}</td>" for k, v in pair) + "</tr>")
-    w("</table>")
-
-    if report.warnings:
-        w('<section id="warnings"><h2>Warnings</h2><ul>'
-          + "".join(f"<li><b>{_e(x)}</b></li>" for x in report.warnings) + "</ul></section>")
+    out += header_table(report, "points and the certificates", "/".join(names))
+    out += warnings_section(report.warnings)
     refs = doc["references"]
     axis_key = "direction" if report.feature == "line" else "normal"
     axes = "xyz"[:doc["dim"]]
@@ -912,58 +1002,18 @@ def _to_html(report: FlatReport) -> str:
           "</span></p>")
         w("</section>")
 
-    w("<section>")
-    w("<h2>Verification</h2>")
-    w('<table id="verification"><tr><th>Reference</th><th>Proved bracket on the optimum'
-      "</th><th>Slack</th><th>What was proved</th></tr>")
-    verified = [(n, e) for n, e in refs.items() if e.get("verification")]
-    for n, e in verified:
-        ver = e["verification"]
-        slack = "-" if ver.get("slack") is None else f"{float(ver['slack']) + 0.0:.3g}"
-        w(f"<tr><td>{_e(n)} <span class='{_e(ver['verdict'])}'>{_e(ver['verdict'])}</span></td>"
-          f'<td class="num">\u2265 {_e(_float_repr(ver.get("lower_bound")))}<br>'
-          f"\u2264 {_e(_float_repr(ver.get('upper_bound')))}</td>"
-          f'<td class="num">{_e(slack)}</td><td>{_e(ver["reason"])}'
-          f"<br><span class='small'>arithmetic: {_e(ver.get('arithmetic', ''))}</span></td></tr>")
-    if not verified:
-        w("<tr><td colspan='4'>no certificate was issued</td></tr>")
-    w("</table>")
-    w(f'<p class="small">Bracket: the verifier\'s rigorous bounds on the optimal zone width, '
-      f"rounded outward, shown unrounded, in {_e(unit)} (a certificate is about the data as "
-      "given). The verifier calls no solver and decides every comparison on the input "
-      "exactly as given.</p>")
-    w("</section>")
+    out += verification_section(
+        refs, "Bracket: the verifier's rigorous bounds on the optimal zone width, rounded "
+        f"outward, shown unrounded, in {unit} (a certificate is about the data as given). "
+        "The verifier calls no solver and decides every comparison on the input exactly as "
+        "given.")
 
-    notes = _notes(report)
-    if notes:
-        w("<section><h2>Notes</h2><ul>" + "".join(f"<li>{_e(n)}</li>" for n in notes)
-          + "</ul></section>")
+    out += notes_section(_notes(report))
 
-    w("<section>")
-    w("<h2>Provenance</h2>")
-    w('<table class="meta" id="provenance">')
-    versions = [f"tolerance {_e(report.library_version)}"] + [
-        f"{_e(k)} {_e(v)}" for k, v in report.environment]
-    w(f"<tr><th>Software</th><td>{', '.join(versions)}</td></tr>")
     methods = (f"LS orthogonal least squares, {_e(std)}, {ls_term[1]} ({ls_term[0]}); MZ "
                f"minimum zone (perpendicular width), {_e(std)}, {mz_term[1]} ({mz_term[0]})")
-    w(f"<tr><th>Methods</th><td>{methods}</td></tr>")
-    w(f"<tr><th>Data</th><td>schema {_e(doc['schema'])}; points SHA-256 "
-      f"<span class='mono'>{_e(doc['points_sha256'])}</span></td></tr>")
-    w(f"<tr><th>Rounding</th><td>{_e(_ROUNDING_RULE)}; the JSON output "
-      "(<span class='mono'>--json</span>) keeps full precision</td></tr>")
-    w("</table>")
-    w("</section>")
-    w("<section>")
-    w("<h2>Approval</h2>")
-    w('<table class="sign">')
-    for role in ("Evaluated by", "Checked by", "Approved by"):
-        w(f'<tr><th class="role">{_e(role)}</th><td class="name"></td><th>Signature</th>'
-          '<td class="sig"></td><th>Date</th><td class="date"></td></tr>')
-    w("</table>")
-    w("</section>")
-    w("</body>")
-    w("</html>")
+    out += provenance_section(report, methods)
+    out += approval_section()
     return "\n".join(out) + "\n"
 
 

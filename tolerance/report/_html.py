@@ -12,7 +12,7 @@ from ._roundness import _sentence, evaluation_html
 from ._text import VERDICT_LEGEND, _computation, _exact_text, rounding_sentence
 
 __all__ = ["to_html", "verification_rows", "verification_note", "provenance_rows",
-           "APPROVAL_ROLES"]
+           "APPROVAL_ROLES", "page_start", "meta_rows", "approval_section"]
 
 
 def _e(x) -> str:
@@ -66,6 +66,56 @@ def _float_repr(x) -> str:
 
 #: the signature lines of the printed reports (HTML and PDF)
 APPROVAL_ROLES = ("Evaluated by", "Checked by", "Approved by")
+
+
+def page_start(title, source, css="") -> list[str]:
+    """The lines of a report page up to ``<body>``: the title with the source, the
+    shared print style (A4, the body's 8.5 pt, 8 pt in print) and ``css`` after it.
+
+    Examples
+    --------
+    >>> page_start("Roundness evaluation report", "<b>.csv")[4]
+    '<title>Roundness evaluation report – &lt;b&gt;.csv</title>'
+    """
+    return ["<!DOCTYPE html>", '<html lang="en">', "<head>", '<meta charset="utf-8">',
+            f"<title>{_e(title)} \u2013 {_e(source or 'points')}</title>",
+            f"<style>{_CSS}{css}</style>", "</head>", "<body>"]
+
+
+def meta_rows(meta) -> list[str]:
+    """The header's metadata rows, two ``(key, value)`` entries a row (``part`` is the
+    header's own row).
+
+    Examples
+    --------
+    >>> meta_rows([("operator", "A. Smith"), ("part", "P-1"), ("probe", "<2 mm>")])
+    ['<tr class="meta-entry"><th>Operator</th><td>A. Smith</td><th>Probe</th><td>&lt;2 mm&gt;</td></tr>']
+    """
+    extra = [(k, v) for k, v in meta if k != "part"]
+    rows = []
+    for i in range(0, len(extra), 2):
+        pair = extra[i:i + 2]
+        span = "" if len(pair) == 2 else ' colspan="3"'
+        rows.append('<tr class="meta-entry">' + "".join(
+            f"<th>{_e(k.capitalize())}</th><td{span}>{_e(v)}</td>" for k, v in pair) + "</tr>")
+    return rows
+
+
+def approval_section() -> list[str]:
+    """The signature lines (:data:`APPROVAL_ROLES`: name, signature, date) and the end of
+    the page.
+
+    Examples
+    --------
+    >>> lines = approval_section()
+    >>> lines[1], lines[-1], sum("Signature" in x for x in lines)
+    ('<h2>Approval</h2>', '</html>', 3)
+    """
+    return (["<section>", "<h2>Approval</h2>", '<table class="sign">']
+            + [f'<tr><th class="role">{_e(role)}</th><td class="name"></td><th>Signature</th>'
+               '<td class="sig"></td><th>Date</th><td class="date"></td></tr>'
+               for role in APPROVAL_ROLES]
+            + ["</table>", "</section>", "</body>", "</html>"])
 
 
 def points_text(report: CircleReport) -> str:
@@ -250,14 +300,7 @@ def to_html(report: CircleReport) -> str:
     out: list[str] = []
     w = out.append
     title = "Roundness evaluation report"
-    w("<!DOCTYPE html>")
-    w('<html lang="en">')
-    w("<head>")
-    w('<meta charset="utf-8">')
-    w(f"<title>{_e(title)} \u2013 {_e(report.source or 'points')}</title>")
-    w(f"<style>{_CSS}</style>")
-    w("</head>")
-    w("<body>")
+    out += page_start(title, report.source)
     w(f"<h1>{_e(title)} <span class='small'>ISO 12181-1:2011 reference circles and "
       "RONt; each zone checked by a solver-free verifier (the computation verdicts below "
       "concern the points, not the part)</span></h1>")
@@ -272,13 +315,7 @@ def to_html(report: CircleReport) -> str:
       "</td></tr>")
     unit, form_unit = UNIT_SYMBOLS[report.units], UNIT_SYMBOLS[report.form_units]
     w(f'<tr><th>Units</th><td colspan="3" id="units">{_e(units_text(report))}</td></tr>')
-    extra = [(k, v) for k, v in report.meta if k != "part"]
-    for i in range(0, len(extra), 2):  # two entries a row, as the header above
-        pair = extra[i:i + 2]
-        span = "" if len(pair) == 2 else ' colspan="3"'
-        w('<tr class="meta-entry">' + "".join(
-            f"<th>{_e(k.capitalize())}</th><td{span}>{_e(v)}</td>" for k, v in pair)
-          + "</tr>")
+    out += meta_rows(report.meta)
     w("</table>")
     if report.warnings:
         w('<section id="warnings">')
@@ -366,14 +403,5 @@ def to_html(report: CircleReport) -> str:
     w("</table>")
     w("</section>")
 
-    w("<section>")
-    w("<h2>Approval</h2>")
-    w('<table class="sign">')
-    for role in APPROVAL_ROLES:
-        w(f'<tr><th class="role">{_e(role)}</th><td class="name"></td><th>Signature</th>'
-          '<td class="sig"></td><th>Date</th><td class="date"></td></tr>')
-    w("</table>")
-    w("</section>")
-    w("</body>")
-    w("</html>")
+    out += approval_section()
     return "\n".join(out) + "\n"
