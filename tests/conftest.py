@@ -3,6 +3,13 @@
 ``HYPOTHESIS_PROFILE=explore pytest`` runs randomised searches; every counterexample found
 that way is pinned with ``@example`` in the test that found it.
 
+The suite runs on parallel pytest-xdist workers (``pyproject.toml``); every worker loads this
+file and registers the same profiles.  The ``ci`` profile is derandomized and keeps no example
+database (``database=None``), so the workers draw the same examples as a one-process run; the
+``explore`` and ``fuzz`` profiles share ``.hypothesis/`` safely (each test runs on one worker
+and the database keys its entries by test).  The session fixtures below are built once per
+worker and hold no state (paths).
+
 The NIST reference pairs ship with the package (``conformance/data/nist``, byte-for-byte
 copies checked against ``conformance/data/MANIFEST.json``): :data:`NIST` is that folder.  Only
 what cannot ship, the seed papers' text, is looked for in ``$TOLERANCE_SHARED`` if set, else
@@ -21,7 +28,7 @@ from hypothesis import HealthCheck, settings
 import conformance
 
 settings.register_profile(
-    "ci", derandomize=True, deadline=None, max_examples=60, print_blob=True,
+    "ci", derandomize=True, database=None, deadline=None, max_examples=60, print_blob=True,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 settings.register_profile(
     "explore", deadline=None, max_examples=500,
