@@ -162,7 +162,7 @@ def test_sign_of_sqrt_differences_against_high_precision():
         assert vcone.sign_sqrt_diff(a, b, D) == want, (a, b, D)
 
 
-def _cell_data(P, f, lev, i, j, target):
+def _cell_data(P, f, lev, i, j, target, tilt=True):
     ps = validate_points(P, dim=3)
     ls = reference.least_squares_cone(ps)
     o, a, psi = _zone.slp(ps.values, np.array(ls.axis_point), np.array(ls.axis_direction),
@@ -171,7 +171,7 @@ def _cell_data(P, f, lev, i, j, target):
     sub = sorted(set(_cells.choose_subset(ps.values, o, a, psi)) | set(top) | set(bot))[:24]
     Cf = np.array([float(x) for x in C])
     lb, cell = _cells.make_cell(ps, f, lev, i, j, _chart(a), sub, Cf, C, math.tan(psi), a,
-                                target)
+                                target, tilt=tilt)
     return ps, C, Cf, sub, lb, vc.read_cone_cell(cell, ps.n), (o, a, psi)
 
 
@@ -202,7 +202,7 @@ def test_every_piece_bound_is_below_the_width_of_every_sampled_cone(where):
         cellid = (2, 22, 1 << 21, 1 << 21)
     else:  # a coarse cell about 40 degrees off: ring pieces and tails
         cellid = (0, 3, 4, 4)
-    ps, C, Cf, sub, lb, rc, (o, a, psi) = _cell_data(P, *cellid, target)
+    ps, C, Cf, sub, lb, rc, (o, a, psi) = _cell_data(P, *cellid, target, tilt=False)
     S = P[rc[6]]
     rng = np.random.default_rng(7)
     breaks = rc[7]

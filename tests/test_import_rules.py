@@ -50,7 +50,7 @@ def trusted_files() -> list[Path]:
              "verifier/sphere_geometry.py", "verifier/sphere.py", "verifier/cylinder.py",
              "exact/_kernels.py", "verifier/cylinder_lp.py", "verifier/cone.py",
              "verifier/cone_cells.py", "verifier/cylinder_mi_lp.py",
-             "verifier/cylinder_mi.py"]
+             "verifier/cylinder_mi.py", "verifier/cone_lp.py"]
     return [ROOT / p for p in order]
 
 

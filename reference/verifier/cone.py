@@ -81,13 +81,21 @@ can only lower the bound).
    ``conv(x) = x / sqrt(1 + tm^2) - 2 eps`` for ``x >= 0`` (``cos(alpha) >= 1 / sqrt(1 +
    tm^2)``) and ``x - 2 eps`` for ``x < 0`` (``cos <= 1``).  The cell's bound is the least of
    its pieces and tails; the lower bound the least over the cells (and ``>= 0``).
+7. *Tilt pieces* (second order in the direction, :mod:`reference.verifier.cone_lp`, where
+   the proof is written out).  A cell may instead cut ``[b_0, b_m]`` into intervals of
+   ``t' = t / sqrt(1 + |tau|^2)`` (``tau`` the axis tilt about ``u0``, ``|t'| <= |t|`` with
+   the sign of ``t``, so they cover every cone the tails of step 3 leave): the tilt is a
+   variable of the linear model, the bilinear ``t' tau`` terms are minimised exactly (the
+   dual function is concave in ``t'`` after the exact minimum over the box in ``(delta,
+   tau)``), convexity in ``delta`` is used only for a fixed ``(tau, t')``, and the far
+   offsets are excluded with the tilt's terms.  No rotation is paid: the loss is quadratic
+   in the cell's angle.  A cell's pieces are all of this kind or none.
 
 Every step is exact rational arithmetic on the exact input except ``sqrt`` (rational
 bounds, outward) and the final rounding down.  ``certified`` iff ``upper - lower <= slack``
 (the circle verifiers' ``1e-12 min(value, D) + 64 u D``); otherwise ``undecided`` with the
-bracket; ``refuted`` only for a point outside the claimed zone or wrong contacts.  With
-first-order direction cells the bracket closes only very slowly (docs/cones.md): expect
-``undecided`` with a proved bracket.
+bracket; ``refuted`` only for a point outside the claimed zone or wrong contacts.  How far
+the bracket closes in how many cells is measured in docs/cones.md.
 """
 
 from __future__ import annotations

@@ -21,6 +21,9 @@ from reference.exact.points import PointSet
 from reference.verifier.cylinder import (cell_coordinates, covers_faces, MAX_CELL_SUBSET,
                                          MAX_CELLS, MAX_LEVEL, mz_cell_lower)
 from reference.verifier.cylinder_lp import FACES, SQRT2_HI, unit_below
+from reference.verifier.cone_lp import (delta_min, float_number, read_center_h, read_pairs,
+                                        read_tilt_piece, read_weights, tilt_of,
+                                        tilt_piece_bound, weighted_mean)
 from reference.verifier.flat_claims import check_indices, claim_field, claim_number
 
 
@@ -64,7 +67,7 @@ def read_cone_cell(c, n: int):
     if isinstance(br, (str, bytes)) or not hasattr(br, "__len__") \
             or not 2 <= len(br) <= MAX_PIECES + 1:
         raise CertificateFormatError(f"cell breaks must be 2 to {MAX_PIECES + 1} numbers")
-    breaks = [Fraction(float(claim_number(b, "cell break"))) for b in br]
+    breaks = [float_number(b, "cell break") for b in br]
     if any(b2 <= b1 for b1, b2 in zip(breaks, breaks[1:])):
         raise CertificateFormatError("cell breaks must increase strictly")
     if not breaks[0] <= 0 <= breaks[-1]:
@@ -74,28 +77,17 @@ def read_cone_cell(c, n: int):
     if isinstance(pc, (str, bytes)) or not hasattr(pc, "__len__") or len(pc) != len(breaks) - 1:
         raise CertificateFormatError("a cell needs one LP piece between consecutive breaks")
     pieces = [read_piece(p, len(sub)) for p in pc]
+    if len({p[0] == "tilt" for p in pieces}) > 1:
+        raise CertificateFormatError("a cone cell's pieces are all tilt pieces (intervals of "
+                                     "t') or none (intervals of t)")
     return f, k, i, j, X, Y, sub, breaks, pieces
 
 
-def _num(x, what):
-    # every value of a piece is valid whatever it is (it can only weaken the bound), so it
-    # is rounded to a float: a 4096-digit rational costs no more than a float
-    return Fraction(float(claim_number(x, what)))
-
-
-def _weights(obj, s, what):
-    if isinstance(obj, (str, bytes)) or not hasattr(obj, "__len__") or len(obj) != s:
-        raise CertificateFormatError(f"piece {what}: {s} numbers expected")
-    out = tuple(_num(x, f"piece {what}") for x in obj)
-    if any(x < 0 for x in out):
-        raise CertificateFormatError(f"piece {what} must be >= 0")
-    return out
-
-
 def read_piece(obj, s: int):
-    """A piece: an LP piece (:func:`read_lp_piece`) or a ring piece ``{ring: [k, ...]}``,
+    """A piece: an LP piece (:func:`read_lp_piece`), a ring piece ``{ring: [k, ...]}``,
     indices into the cell's subset (at most :data:`MAX_RING` distinct), returned as
-    ``("ring", indices)``.
+    ``("ring", indices)``, or a tilt piece ``{center, h, duals}``
+    (:func:`reference.verifier.cone_lp.read_tilt_piece`).
 
     Examples
     --------
@@ -105,6 +97,8 @@ def read_piece(obj, s: int):
     if isinstance(obj, Mapping) and "ring" in obj:
         return "ring", check_indices(obj["ring"], s, "piece ring", limit=MAX_RING,
                                      distinct=True)
+    if isinstance(obj, Mapping) and "duals" in obj:
+        return read_tilt_piece(obj, s)
     return read_lp_piece(obj, s)
 
 
@@ -121,27 +115,12 @@ def read_lp_piece(obj, s: int):
     >>> cb, h == Fraction(1e-3), len(d), d[0] is d[4]
     ((Fraction(0, 1), Fraction(1, 2)), True, 5, True)
     """
-    if not isinstance(obj, Mapping):
-        raise CertificateFormatError("a piece is a mapping {center, h, y, z}")
-    cen = obj.get("center")
-    if isinstance(cen, (str, bytes)) or not hasattr(cen, "__len__") or len(cen) != 2:
-        raise CertificateFormatError("piece center must be two numbers")
-    cbar = (_num(cen[0], "piece center"), _num(cen[1], "piece center"))
-    h = _num(obj.get("h"), "piece h")
-    if not h > 0:
-        raise CertificateFormatError("piece h must be > 0")
-    box = (_weights(obj.get("y"), s, "y"), _weights(obj.get("z"), s, "z"))
+    cbar, h = read_center_h(obj, "piece")
+    box = (read_weights(obj.get("y"), s, "piece y"), read_weights(obj.get("z"), s, "piece z"))
     faces = obj.get("faces")
     if faces is None:
         return cbar, h, (box,) * 5
-    if isinstance(faces, (str, bytes)) or not hasattr(faces, "__len__") or len(faces) != 4:
-        raise CertificateFormatError("piece faces must be four [y, z] pairs")
-    out = [box]
-    for pair in faces:
-        if isinstance(pair, (str, bytes)) or not hasattr(pair, "__len__") or len(pair) != 2:
-            raise CertificateFormatError("piece faces must be four [y, z] pairs")
-        out.append((_weights(pair[0], s, "y"), _weights(pair[1], s, "z")))
-    return cbar, h, tuple(out)
+    return cbar, h, (box,) + read_pairs(faces, 4, s, "piece faces")
 
 
 def _sqrt_hi(q: Fraction) -> Fraction:
@@ -224,28 +203,10 @@ def _far_offset(P, z, V2: Fraction, t_lo: Fraction, t_hi: Fraction, root_hi: Fra
     return H
 
 
-def _affine(terms, weights):
-    tot = sum(weights)
-    if tot == 0:
-        return None
-    a = [Fraction(0)] * 4
-    for wt, t in zip(weights, terms):
-        if wt:
-            for k in range(4):
-                a[k] += wt * t[k]
-    return [x / tot for x in a]
-
-
 def _box_min(a, h, t_lo, t_hi, face=None):
     """Exact minimum of ``a0 + a1 d1 + a2 d2 + a3 t`` over ``|d|_inf <= h``, ``t`` in
     ``[t_lo, t_hi]``, or over the face ``d_k = sigma h``."""
-    val = a[0] + min(a[3] * t_lo, a[3] * t_hi)
-    for k in (0, 1):
-        if face is not None and face[0] == k:
-            val += face[1] * a[1 + k] * h
-        else:
-            val -= h * abs(a[1 + k])
-    return val
+    return a[0] + min(a[3] * t_lo, a[3] * t_hi) + delta_min(a, h, face)
 
 
 def _models(xyz, cx, cy):
@@ -301,8 +262,8 @@ def piece_bound(xyz, lp, t_lo: Fraction, t_hi: Fraction, eps2: Fraction, V: Frac
     for pair, face in zip(duals, (None,) + FACES):
         if id(pair) not in affs:
             yw, zw = pair
-            a = _affine(ell, yw)
-            b = _affine([ups[j] for j in J], [zw[j] for j in J])
+            a = weighted_mean(ell, yw)
+            b = weighted_mean([ups[j] for j in J], [zw[j] for j in J])
             if a is None or b is None:
                 return None
             affs[id(pair)] = [p - q for p, q in zip(a, b)]
@@ -358,7 +319,7 @@ def cone_cell_lower(ps: PointSet, cell, C, V: float) -> float:
         got = cell_coordinates(ps, cell[:7], C)
         if got is None:
             return -math.inf
-        xyz, _, omc_hi = got
+        xyz, sin_hi, omc_hi = got
         chord = _sqrt_hi(2 * omc_hi) if omc_hi > 0 else Fraction(0)
         eps = max(_sqrt_hi(x * x + y * y + w * w) for x, y, w in xyz) * chord
         eps2 = 2 * eps
@@ -371,8 +332,13 @@ def cone_cell_lower(ps: PointSet, cell, C, V: float) -> float:
                 return -math.inf
             out = min(out, tl)
         zs = [w for _, _, w in xyz]
+        T = tilt_of(sin_hi, omc_hi) if pieces[0][0] == "tilt" else None
+        if pieces[0][0] == "tilt" and T is None:
+            return -math.inf
         for t_lo, t_hi, lp in zip(breaks, breaks[1:], pieces):
-            if lp[0] == "ring":
+            if lp[0] == "tilt":
+                pb = tilt_piece_bound(xyz, lp, t_lo, t_hi, T, Vq, cache)
+            elif lp[0] == "ring":
                 pb = ring_bound(ps, cell, lp[1], [zs[r] for r in lp[1]], t_lo, t_hi, eps2, C,
                                 V, cache)
             else:

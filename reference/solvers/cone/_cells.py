@@ -23,6 +23,8 @@ from reference.verifier.cone_cells import (cone_cell_lower, far_pair, MAX_PIECES
                                            piece_bound,
                                            read_cone_cell, read_piece, ring_bound)
 from reference.verifier.cylinder import cell_coordinates
+from reference.verifier.cone_lp import tilt_of
+from reference.solvers.cone._tilt import tilt_piece
 from reference.verifier.cylinder import MAX_CELL_SUBSET, MAX_CELLS, MAX_LEVEL
 
 
@@ -166,8 +168,10 @@ def _breaks(t_star, b0, bm, width=0.01):
 
 
 def make_cell(ps: PointSet, f, k, i, j, star, sub, Cf, C, t_claim, a, target,
-              max_pieces: int = 12):
-    """One witness cell and the verifier's exact bound of it: ``(bound, cell)``."""
+              max_pieces: int = 12, tilt: bool = True):
+    """One witness cell and the verifier's exact bound of it: ``(bound, cell)``; with
+    ``tilt``, a cell narrow enough (tilt bound at most 1) gets tilt pieces
+    (:mod:`reference.verifier.cone_lp`), the others the first-order pieces."""
     v = ps.values
     X, Y, u, sin_d = _cell_geometry(f, k, i, j, star)
     cell0 = [f, k, i, j, X, Y, sub]
@@ -197,7 +201,8 @@ def make_cell(ps: PointSet, f, k, i, j, star, sub, Cf, C, t_claim, a, target,
     exact = cell_coordinates(ps, (f, k, i, j, Fraction(X), Fraction(Y), sub), C)
     if exact is None:
         return -math.inf, cell0 + dummy
-    xyz_q, _, omc = exact
+    xyz_q, sin_q, omc = exact
+    Tq = tilt_of(sin_q, omc) if tilt else None
     chord = sqrt_bounds(2 * omc)[1] if omc > 0 else Fraction(0)
     eps2_q = 2 * max(sqrt_bounds(x * x + y * y + w * w)[1] for x, y, w in xyz_q) * chord
     V = Fraction(max(target, 0.0))
@@ -205,6 +210,8 @@ def make_cell(ps: PointSet, f, k, i, j, star, sub, Cf, C, t_claim, a, target,
     ring = sorted(int(r) for r in np.argsort(np.abs(z - np.median(z)))[:8])
 
     def piece(t_lo, t_hi):
+        if Tq is not None:
+            return tilt_piece(P, z, cbar, xyz_q, Tq, t_lo, t_hi, target, cache)
         H = _far_est(P, z, target + eps2, t_lo, t_hi)
         h = max(1.02 * H if H is not None else 1e-3 * ps.extent(), 1e-12 * ps.extent())
         got = _piece_lp(P, z, h, t_lo, t_hi)
