@@ -169,8 +169,10 @@ _U = 2.0 ** -53          # unit roundoff of float64
 #: rounding bound (see :func:`_stationarity`)
 GRADIENT_TOL = 64.0
 #: compensated refinement (:func:`_refine`) when the float64 floor of the parameters,
-#: :func:`_floor`, exceeds this many ``u R``; at most ``REFINE_STEPS`` steps
-REFINE_FLOOR = 1024.0
+#: :func:`_floor`, exceeds this many ``u R`` (a pessimistic bound: measured errors are 1e4
+#: to 1e5 times smaller, so the float64 fit is within ~1e-14 below it); at most
+#: ``REFINE_STEPS`` steps
+REFINE_FLOOR = 2.0 ** 20
 REFINE_STEPS = 4
 
 
@@ -220,7 +222,7 @@ def _lm(data, p, max_iter, lam=1e-3):
     :func:`_stationarity`), the undamped step no longer shrinks (it is rounding noise of
     the gradient).  ``converged`` is ``gamma <= GRADIENT_TOL`` at the returned point,
     whatever stopped the iteration; otherwise the message gives the reason and ``gamma``.
-    Returns ``(p, nit, msg, converged)``."""
+    Returns ``(p, nit, msg, converged, J^T J at p)``."""
     cost, JTJ, g = _geom_normal_eqs(data, p)
     D = np.sqrt(np.maximum(np.diag(JTJ), 0.0))
     nu, nit, prev, why = 2.0, 0, math.inf, None
@@ -286,16 +288,17 @@ def _lm(data, p, max_iter, lam=1e-3):
         nu = 2.0
     gam = _stationarity(data, p, cost, JTJ, g)
     if gam <= GRADIENT_TOL:
-        return p, nit, f"converged: {why}; first-order test gamma = {gam:.3g}", True
+        return p, nit, f"converged: {why}; first-order test gamma = {gam:.3g}", True, JTJ
     return p, nit, (f"not converged: {why}; first-order test fails, gamma = {gam:.3g} > "
-                    f"{GRADIENT_TOL:g}"), False
+                    f"{GRADIENT_TOL:g}"), False, JTJ
 
 
 def _floor(data, JTJ):
     """``n / lambda_min(J^T J)`` with the angle's column in units of the semi-major axis
     (``a J_angle``): the float64 floor of the parameters in units of ``u R``, as for the
-    LS circle (the float gradient resolves ``u |J_j| sqrt(n) R``; full ellipses 1 to 10,
-    30-degree arcs 1e6)."""
+    LS circle (generated cases: full ellipses 6 to 1e3, 2.5e4 for ``b/a = 0.99``, whose
+    angle is barely determined; 180-degree arcs 2e2, 90-degree arcs 5e5, 30-degree arcs
+    1.4e9)."""
     w = np.linalg.eigvalsh(JTJ)
     return data.n / float(w[0]) if w[0] > 0 else math.inf
 
@@ -328,11 +331,10 @@ def _refine(data, p, max_steps=REFINE_STEPS):
     return p, cost, JTJ, g, steps
 
 
-def _refined(data, p, msg):
-    """The float64 optimum ``p`` refined by :func:`_refine` when its floor
+def _refined(data, p, msg, JTJ):
+    """The float64 optimum ``p`` (``JTJ`` there) refined by :func:`_refine` when its floor
     (:func:`_floor`) is above ``REFINE_FLOOR``; ``converged`` is the first-order test on
     the compensated gradient at the returned point.  Returns ``(p, msg, converged)``."""
-    _, JTJ, _ = _geom_normal_eqs(data, p)
     Ja = JTJ.copy()
     Ja[4, :] /= p[2]
     Ja[:, 4] /= p[2]
@@ -380,12 +382,12 @@ def _fit_geometric(q, *, start=None, max_iter=100):
     if p is None:
         raise EllipseFitError("geometric: no ellipse to start from")
     if sub is not data:
-        p, _, _, _ = _lm(sub, p, max_iter)
-        p, nit, msg, converged = _lm(data, p, max_iter, lam=1e-6)
+        p = _lm(sub, p, max_iter)[0]
+        p, nit, msg, converged, JTJ = _lm(data, p, max_iter, lam=1e-6)
     else:
-        p, nit, msg, converged = _lm(data, p, max_iter)
+        p, nit, msg, converged, JTJ = _lm(data, p, max_iter)
     if converged:
-        p, msg, converged = _refined(data, p, msg)
+        p, msg, converged = _refined(data, p, msg, JTJ)
     h, k, a, b, t = p
     if b > a:
         a, b, t = b, a, t + math.pi / 2
