@@ -26,7 +26,6 @@ it lies wholly on one side.
 
 from __future__ import annotations
 
-import io
 import math
 import textwrap
 from dataclasses import dataclass
@@ -41,12 +40,12 @@ from ._decision import (NOT_PROVED, UNIT_DEFINITIONS, UNIT_SYMBOLS, Decision, _u
 from ._element import ELEMENTS, contacts_text, element_report, format_element_report
 from ._flat_plot import _ticks, colour
 from ._flat_report import (FlatReport, _check_digits, _length, header_table, notes_section,
-                           numerical_uncertainty, provenance_section, verification_section,
-                           warnings_section)
+                           numerical_uncertainty, pdf_pages, provenance_section,
+                           report_header_lines, verification_section, warnings_section,
+                           wrap_lines)
 from ._flat_report import _decision_rows as _flat_decision_rows, _to_json as _flat_to_json
 from ._html import APPROVAL_ROLES, _e, approval_section, page_start
 from ._meta import check_meta
-from ._rounding import _ROUNDING_RULE
 from ._text import meta_lines
 
 __all__ = ["ElementReport", "element_full_report", "decide_element", "verdict_meaning",
@@ -583,7 +582,6 @@ def _reference_rows(report: ElementReport) -> list[str]:
     its direction below it), the size (radius; the MZ's inner and outer radii; a cone's
     distance and apex angle), the form, the verdict with its meaning.  The proved
     brackets are in the verification table, unrounded."""
-    el = report.element
     rows = []
     for name, e in report.document["references"].items():
         if not e["evaluated"]:
@@ -643,7 +641,7 @@ def _to_html(report: ElementReport) -> str:
             "Axis point<br><span class='small'>direction</span>")
     size = ("Distance s<br><span class='small'>apex angle</span>" if el == "cone" else
             "Radius<br><span class='small'>MZ: inner, outer</span>")
-    w(f"<tr><th>Ref.</th>" + "".join(f"<th>{what} {a}</th>" for a in "xyz")
+    w("<tr><th>Ref.</th>" + "".join(f"<th>{what} {a}</th>" for a in "xyz")
       + f"<th>{size}</th><th>{_SHY[el]}</th>"
       "<th>Computation: verdict and its meaning</th></tr>")
     w('<tr class="units"><th>unit</th>' + f"<th>{_e(unit)}</th>" * 4
@@ -710,67 +708,24 @@ _MONO_ADVANCE = 0.6021  # DejaVu Sans Mono advance width per point of size
 
 
 def _to_pdf(report: ElementReport) -> bytes:
-    try:
-        import matplotlib
-        from matplotlib.backends.backend_pdf import PdfPages
-        from matplotlib.figure import Figure
-    except ImportError:  # pragma: no cover - matplotlib is in the test extra
-        from ._pdf import PDF_EXTRA
-
-        raise ImportError(f"the PDF report needs matplotlib: {PDF_EXTRA}") from None
     doc = report.document
     form = report.form_name
-    header = [f"part / drawing: {report.part or '________________________'}    "
-              f"date: {report.date or '____________'}",
-              f"input sha256 {doc['input_sha256']}", f"points sha256 {doc['points_sha256']}"]
     sign = ["", "approval:"] + [f"  {role:<13}{'_' * 40}   signature {'_' * 26}   "
                                 f"date {'_' * 12}" for role in APPROVAL_ROLES]
     prov = ["", f"provenance: tolerance {report.library_version}; "
             + ", ".join(f"{k} {v}" for k, v in report.environment)
             + f"; schema {doc['schema']}; methods {doc['standard']}", f"rule: {_rule(report)}"]
-    lines = header + [""] + _to_text(report).splitlines() + prov + sign
+    lines = report_header_lines(report) + [""] + _to_text(report).splitlines() + prov + sign
     # the body's size: the widest table row on one line, down to 4.6 points
     font = min(_FONT, max(4.6, _TEXT_WIDTH / (_MONO_ADVANCE * max(map(len, lines)))))
-    wrap = int(_TEXT_WIDTH / (_MONO_ADVANCE * font))
-    body = []
-    for line in lines:
-        indent = len(line) - len(line.lstrip())
-        body.extend(textwrap.wrap(line, wrap, subsequent_indent=" " * (indent + 4),
-                                  break_long_words=True, break_on_hyphens=False) or [""])
-    title = f"{form.capitalize()} evaluation report"
+    body = wrap_lines(lines, int(_TEXT_WIDTH / (_MONO_ADVANCE * font)))
     sub = (f"{doc['standard']}: LS, MZ, MC, MI {report.element}s; every zone checked by a "
            "solver-free verifier (the computation verdicts concern the points, not the part)")
-    meta = {"Title": f"{title} - {doc['source'] or 'points'}",
-            "Subject": f"{form}; " + (f"decision: {report.decision.result}"
-                                      if report.decision else "no decision"),
-            "Creator": f"tolerance {report.library_version}", "Producer": "matplotlib",
-            "CreationDate": None}
-    line_h = font * 1.3 / 72 / _A4[1]
     data = _plot_data(report)
-    buf = io.BytesIO()
-    rc = {"pdf.fonttype": 42, "font.family": "DejaVu Sans", "path.simplify": False}
-    with matplotlib.rc_context(rc), PdfPages(buf, metadata=meta) as pdf:
-        remaining, page = list(body), 0
-        while page == 0 or remaining:
-            fig = Figure(figsize=_A4)
-            top = 0.965
-            if page == 0:
-                fig.text(0.06, top, title, fontsize=13, weight="bold", va="top")
-                fig.text(0.06, top - 0.022, "\n".join(textwrap.wrap(sub, 150)), fontsize=6.5,
-                         va="top", linespacing=1.3)
-                top -= 0.055
-                if data is not None:
-                    top = _draw(fig, report, data, top)
-            n_lines = max(1, int((top - 0.04) / line_h))
-            chunk, remaining = remaining[:n_lines], remaining[n_lines:]
-            fig.text(0.05, top, "\n".join(chunk), family="DejaVu Sans Mono", fontsize=font,
-                     va="top", linespacing=1.3)
-            fig.text(0.05, 0.018, f"tolerance {report.library_version}; input SHA-256 "
-                     f"{doc['input_sha256'][:16]}...; page {page + 1}", fontsize=5,
-                     color="#444444")
-            pdf.savefig(fig)
-            page += 1
-    return buf.getvalue()
+    return pdf_pages(report, f"{form.capitalize()} evaluation report", sub, form, body, font,
+                     lambda fig, top: top if data is None else _draw(fig, report, data, top),
+                     f"tolerance {report.library_version}; input SHA-256 "
+                     f"{doc['input_sha256'][:16]}...")
 
 
 def _draw(fig, report, data, top: float) -> float:

@@ -1028,6 +1028,50 @@ _WRAP = 118
 def _to_pdf(report: FlatReport) -> bytes:
     """One A4 page (more when the text is longer): title, header, the plot (vector), the
     text report; fonts embedded (TrueType), no creation date (same report, same bytes)."""
+    from ._flat_plot import draw_plot
+
+    std, _, _, what = _ISO[report.feature]
+    body = wrap_lines(report_header_lines(report) + [""] + _to_text(report).splitlines(),
+                      _WRAP)
+    sub = (f"{std} LS and MZ references, {'/'.join(report.parameter_names)}; the minimum "
+           "zone checked by a solver-free verifier (the computation verdicts concern the "
+           "points, not the part)")
+    return pdf_pages(report, f"{what.capitalize()} evaluation report", sub,
+                     f"{what} ({std})", body, _FONT,
+                     lambda fig, top: draw_plot(fig, report, top),
+                     f"tolerance {report.library_version}; "
+                     + ", ".join(f"{k} {v}" for k, v in report.environment))
+
+
+def report_header_lines(report) -> list[str]:
+    """The PDF's header lines: part and date (blank lines to write on), the hashes."""
+    doc = report.document
+    return [f"part / drawing: {report.part or '________________________'}    "
+            f"date: {report.date or '____________'}",
+            f"input sha256 {doc['input_sha256']}", f"points sha256 {doc['points_sha256']}"]
+
+
+def wrap_lines(lines, width) -> list[str]:
+    """Each line wrapped to ``width`` characters, continuations indented 4 more.
+
+    Examples
+    --------
+    >>> wrap_lines(["  a bb ccc dd", ""], 9)
+    ['  a bb', '      ccc', '      dd', '']
+    """
+    out = []
+    for line in lines:
+        indent = len(line) - len(line.lstrip())
+        out.extend(textwrap.wrap(line, width, subsequent_indent=" " * (indent + 4),
+                                 break_long_words=True, break_on_hyphens=False) or [""])
+    return out
+
+
+def pdf_pages(report, title, sub, subject, body, font, draw, footer) -> bytes:
+    """A4 pages as PDF bytes (matplotlib; TrueType fonts embedded, vector paths, no
+    creation date): the title and ``sub`` on the first, ``draw(fig, top)`` below them (it
+    returns the new top), then the monospace ``body`` lines at ``font`` points, continued
+    on as many pages as they need, ``footer`` and the page number at each page's foot."""
     try:
         import matplotlib
         from matplotlib.backends.backend_pdf import PdfPages
@@ -1036,28 +1080,12 @@ def _to_pdf(report: FlatReport) -> bytes:
         from ._pdf import PDF_EXTRA
 
         raise ImportError(f"the PDF report needs matplotlib: {PDF_EXTRA}") from None
-    from ._flat_plot import draw_plot
-
-    doc = report.document
-    std, _, _, what = _ISO[report.feature]
-    header = [f"part / drawing: {report.part or '________________________'}    "
-              f"date: {report.date or '____________'}",
-              f"input sha256 {doc['input_sha256']}", f"points sha256 {doc['points_sha256']}"]
-    body = []
-    for line in header + [""] + _to_text(report).splitlines():
-        indent = len(line) - len(line.lstrip())
-        body.extend(textwrap.wrap(line, _WRAP, subsequent_indent=" " * (indent + 4),
-                                  break_long_words=True, break_on_hyphens=False) or [""])
-    title = f"{what.capitalize()} evaluation report"
-    sub = (f"{std} LS and MZ references, {'/'.join(report.parameter_names)}; the minimum "
-           "zone checked by a solver-free verifier (the computation verdicts concern the "
-           "points, not the part)")
-    meta = {"Title": f"{title} - {doc['source'] or 'points'}",
-            "Subject": f"{what} ({std}); " + (f"decision: {report.decision.result}"
-                                              if report.decision else "no decision"),
+    meta = {"Title": f"{title} - {report.document['source'] or 'points'}",
+            "Subject": f"{subject}; " + (f"decision: {report.decision.result}"
+                                         if report.decision else "no decision"),
             "Creator": f"tolerance {report.library_version}", "Producer": "matplotlib",
             "CreationDate": None}
-    line_h = _FONT * 1.3 / 72 / _A4[1]
+    line_h = font * 1.3 / 72 / _A4[1]
     buf = io.BytesIO()
     rc = {"pdf.fonttype": 42, "font.family": "DejaVu Sans", "path.simplify": False}
     with matplotlib.rc_context(rc), PdfPages(buf, metadata=meta) as pdf:
@@ -1069,15 +1097,12 @@ def _to_pdf(report: FlatReport) -> bytes:
                 fig.text(0.06, top, title, fontsize=13, weight="bold", va="top")
                 fig.text(0.06, top - 0.022, "\n".join(textwrap.wrap(sub, 150)), fontsize=6.5,
                          va="top", linespacing=1.3)
-                top -= 0.055
-                top = draw_plot(fig, report, top)
+                top = draw(fig, top - 0.055)
             n_lines = max(1, int((top - 0.04) / line_h))
             chunk, remaining = remaining[:n_lines], remaining[n_lines:]
-            fig.text(0.05, top, "\n".join(chunk), family="DejaVu Sans Mono", fontsize=_FONT,
+            fig.text(0.05, top, "\n".join(chunk), family="DejaVu Sans Mono", fontsize=font,
                      va="top", linespacing=1.3)
-            fig.text(0.05, 0.018, f"tolerance {report.library_version}; "
-                     + ", ".join(f"{k} {v}" for k, v in report.environment)
-                     + f"; page {page + 1}", fontsize=5, color="#444444")
+            fig.text(0.05, 0.018, f"{footer}; page {page + 1}", fontsize=5, color="#444444")
             pdf.savefig(fig)
             page += 1
     return buf.getvalue()
