@@ -47,16 +47,18 @@ def _file(tmp_path, name, rows):
 def test_api_and_cli_print_the_same_json(tmp_path, capsys, element, api, rows, cli_args,
                                          api_args):
     f = _file(tmp_path, f"{element}.txt", rows)
-    opts = ("--tolerance", "0.02", "--uncertainty", "0.001", "--units", "um",
-            "--meta", "operator=A. Smith", "--digits", "5")
+    # the limits in um for points in mm: 20 um against forms of at most 10 um
+    opts = ("--tolerance", "20", "--uncertainty", "1", "--units", "mm", "--report-units",
+            "um", "--meta", "operator=A. Smith", "--digits", "5")
     rc, out, err = run(capsys, element, str(f), "--json", *opts, *cli_args)
     assert rc == 0, err
-    rep = api(f, tolerance="0.02", uncertainty="0.001", units="um",
+    rep = api(f, tolerance="20", uncertainty="1", units="mm", report_units="um",
               meta={"operator": "A. Smith"}, digits=5, **api_args)
     assert json.loads(out) == json.loads(json.dumps(rep.to_json()))
     assert rep.element == element and rep.decision.result == CONFORMANCE_PROVED
+    assert rep.to_json()["units"]["form"] == "um"
     # an array of the same decimals: the same references (the source and hash aside)
-    doc = api(rows, tolerance="0.02", uncertainty="0.001", units="um", **api_args).to_json()
+    doc = api(rows, tolerance="0.02", uncertainty="0.001", **api_args).to_json()
     assert doc["references"] == json.loads(out)["references"]
     assert doc["points_sha256"] == json.loads(out)["points_sha256"]
     # and the text table is the command's

@@ -19,13 +19,13 @@ import textwrap
 import reference
 from reference import InvalidInputError, Verdict
 
-from ._args import add_force_argument, decimal_text
-from ._line import check_report_options, check_report_values, plan_outputs
+from ._line import add_report_arguments, check_report_options, check_report_values, \
+    plan_outputs
 from ._main import EXIT_NOT_CERTIFIED, EXIT_OK, EXIT_OUT_OF_TOLERANCE
 from ._progress import progress_bar
 from ..io import read_points
 from ..report import certificates_document, element_full_report
-from ..report._decision import NONCONFORMANCE_PROVED, UNITS
+from ..report._decision import NONCONFORMANCE_PROVED
 from ..report._element_report import ELEMENT_DECISION_REFERENCES
 
 __all__ = ["register", "evaluate_element", "element_evaluation", "exit_status",
@@ -72,15 +72,17 @@ _HELP = """\
 input formats: CSV (',' or ';', optional header row), whitespace-separated text, .npy,
 NIST .ds; exactly 3 columns x y z, at least {least} points.
 
-report: --units names the input's unit (a label, never converted); --tolerance T
-[--uncertainty U] (in --units) adds the ISO 14253-1:2017 decision on the {form} of
+report: --units names the input's unit (a label, never converted); --report-units gives
+the {form}, --tolerance and --uncertainty in another unit (converted exactly).  --tolerance
+T [--uncertainty U] adds the ISO 14253-1:2017 decision on the {form} of
 --decision-reference (MZ default), on the verifier's proved bracket [lower, upper] of the
 minimum zone: conformance proved only if upper <= T - U, nonconformance proved only if
 lower > T + U, otherwise not provable (an undecided bracket straddling a limit decides
-nothing).  --html and --pdf write the printable report (references, brackets with what each
-verdict means, decision, developed deviation map, verification, provenance, signature
-lines); --meta KEY=VALUE / --meta-file FILE and --digits N as for 'tolerance circle'.  Every
-output is a new file, or an existing one only with --force; nothing is written on bad input.
+nothing).  --html and --pdf write the printable report (references and what each verdict
+means, decision, developed deviation map, verification with the proved brackets,
+provenance, signature lines); --meta KEY=VALUE / --meta-file FILE and --digits N as for
+'tolerance circle'.  Every output is a new file, or an existing one only with --force;
+nothing is written on bad input.  In Python: tolerance.{form}(points, ...).
 
 exit codes: 0 every exact reference certified (an open bracket is reported, not counted)
 and no nonconformance proved; 2 usage error; 3 invalid input (also an output file that
@@ -98,60 +100,25 @@ def register(subparsers) -> None:
             element, help=_SHORT[element],
             description=_HELP.format(intro=intro, least=least, form=form),
             formatter_class=argparse.RawDescriptionHelpFormatter)
-        p.add_argument("file", metavar="FILE", help="points file, or '-' for standard input")
-        p.add_argument("--json", action="store_true",
-                       help=f"print the report as JSON (schema tolerance.{element}/1)")
-        p.add_argument("--certificate", metavar="OUT.json",
-                       help="write the certificates (and the input's sha256) to OUT.json; "
-                            "re-check them with 'tolerance verify OUT.json FILE'")
-        _add_report_arguments(p, form)
+        add_report_arguments(
+            p, element, form, "deviation map", ELEMENT_DECISION_REFERENCES,
+            "the only one with a proved bracket on the minimum zone",
+            "header, references and what each verdict means, decision, deviation map as "
+            "SVG, verification with the proved brackets, provenance, signature lines")
+        p.set_defaults(part=None, strict=False)
         if element == "cylinder":
-            p.add_argument("--cells", type=_positive_int, default=DEFAULT_CELLS["cylinder"], metavar="N",
-                           help="cells of the branch and bound over axis directions for the "
+            p.add_argument("--cells", type=_positive_int, default=DEFAULT_CELLS["cylinder"],
+                           metavar="N", help="cells of the branch and bound over axis directions for the "
                                 "MZ, MC and MI brackets (default 400, at most 1000, the "
                                 "verifier's limit; more cells, a narrower bracket, a longer "
                                 "run)")
         if element == "cone":
-            p.add_argument("--cells", type=_positive_int, default=DEFAULT_CELLS["cone"], metavar="N",
-                           help="direction cells for the MZ bracket's lower bound (default "
+            p.add_argument("--cells", type=_positive_int, default=DEFAULT_CELLS["cone"],
+                           metavar="N", help="direction cells for the MZ bracket's lower bound (default "
                                 "3: the zone and a lower bound of 0, in seconds; 48 or more "
                                 "run the branch and bound, about 0.1 to 0.3 s a cell, a few "
                                 "hundred for a positive lower bound; at most 1000)")
         p.set_defaults(func=_run, _parser=p, _element=element)
-
-
-def _add_report_arguments(p, form) -> None:
-    """``--html``, ``--pdf``, ``--force``, ``--units``, ``--tolerance``, ``--uncertainty``,
-    ``--decision-reference``, ``--meta``, ``--meta-file``, ``--digits`` (the options of
-    ``tolerance line``, :func:`tolerance.cli._line.check_report_options`)."""
-    p.add_argument("--html", metavar="OUT.html",
-                   help="write a printable HTML report (header, references with their proved "
-                        "brackets and what each verdict means, decision, deviation map as SVG, "
-                        "verification, provenance, signature lines)")
-    p.add_argument("--pdf", metavar="OUT.pdf",
-                   help="write the report as PDF (the deviation map, vector, and the text "
-                        "report; needs matplotlib: pip install 'tolerance[report]')")
-    add_force_argument(p, ("--certificate", "--html", "--pdf"))
-    p.add_argument("--units", choices=UNITS, default="mm",
-                   help="unit of the input's coordinates (default mm); a label, stated in "
-                        "every rendering, never converted")
-    p.add_argument("--tolerance", type=decimal_text, metavar="T",
-                   help=f"{form} limit T > 0 (in --units): adds an ISO 14253-1 decision")
-    p.add_argument("--uncertainty", type=decimal_text, metavar="U",
-                   help="expanded measurement uncertainty U (k = 2), 0 <= U < T (needs "
-                        "--tolerance)")
-    p.add_argument("--decision-reference", choices=ELEMENT_DECISION_REFERENCES, default=None,
-                   help=f"whose {form} is compared with T (default MZ, the only one with a "
-                        "proved bracket on the minimum zone; needs --tolerance)")
-    p.add_argument("--meta", action="append", metavar="KEY=VALUE",
-                   help="report metadata (part, drawing, operator, instrument, probe, "
-                        "temperature, customer or a free key); repeatable")
-    p.add_argument("--meta-file", metavar="FILE",
-                   help="report metadata from a sidecar: a JSON object or KEY=VALUE lines")
-    p.add_argument("--digits", type=int, metavar="N",
-                   help="print lengths with N decimals (0..30) instead of the rounding "
-                        "rule; the JSON keeps full precision")
-    p.set_defaults(part=None, strict=False)
 
 
 def _positive_int(text):
@@ -298,7 +265,7 @@ def _run(args) -> int:
     bar = (lambda name: _cells_progress(name, args.cells)) if element == "cylinder" else None
     results, report = element_evaluation(
         element, points, cells=cells, progress=bar, tolerance=args.tolerance,
-        uncertainty=args.uncertainty, units=args.units,
+        uncertainty=args.uncertainty, units=args.units, report_units=args.report_units,
         decision_reference=args.decision_reference, part=args.part, meta=args.meta_items,
         digits=args.digits,
         date=report_date() if (args.html or args.pdf) else None)

@@ -67,8 +67,8 @@ computation (the zone is minimal for these points); the decision is about the pa
 decision, verification, provenance).  Every output (also --certificate) is a new file, or
 an existing one only with --force.
 --meta KEY=VALUE / --meta-file FILE and --digits N as for 'tolerance circle'.  A reading
-resolution coarser than a tenth of the MZ PARAM is warned about (the text's second line,
-the HTML, the PDF and the JSON notes; the exit code unchanged).
+resolution coarser than a tenth of the MZ PARAM is warned about (on stderr, the text's
+second line, the HTML, the PDF and the JSON notes; the exit code unchanged).
 
 """
 _HELP = _HELP.replace("REPORT_HELP\n", REPORT_HELP.replace("PARAM", "STRt").replace(
@@ -84,27 +84,40 @@ def register(subparsers) -> None:
 
 
 def _add_common(p, feature, axes):
-    p.add_argument("file", metavar="FILE", help="points file, or '-' for standard input")
+    param = "STRt" if feature == "line" else "FLTt"
+    what = "profile plot" if feature == "line" else "deviation map"
+    add_report_arguments(
+        p, feature, param, what, FLAT_DECISION_REFERENCES, "the ISO default association",
+        f"header, references, parameters, decision, the {what} as SVG, contacts, "
+        "verification, provenance, signature lines")
     p.add_argument("--direction", choices=axes, metavar="AXIS",
                    help=f"also the minimum zone with deviations measured along AXIS "
                         f"({', '.join(axes)})")
+    p.add_argument("--part", metavar="TEXT",
+                   help="part or drawing identification for the --html and --pdf header")
+    p.add_argument("--strict", action="store_true",
+                   help="exit 5 unless conformance is proved (needs --tolerance)")
+
+
+def add_report_arguments(p, feature, param, what, references, why, contents) -> None:
+    """The arguments of every form report command but ``circle``: ``FILE``, ``--json``,
+    ``--certificate``, ``--html``, ``--pdf``, ``--force``, ``--meta``, ``--meta-file``,
+    ``--digits``, ``--units``, ``--report-units``, ``--tolerance``, ``--uncertainty`` and
+    ``--decision-reference`` (one of ``references``, MZ by default: ``why``), checked by
+    :func:`check_report_options`; ``param`` names the form value, ``what`` the plot,
+    ``contents`` the HTML page's sections."""
+    p.add_argument("file", metavar="FILE", help="points file, or '-' for standard input")
     p.add_argument("--json", action="store_true",
                    help=f"print the report as JSON (schema tolerance.{feature}/1)")
     p.add_argument("--certificate", metavar="OUT.json",
                    help="write the certificates (and the input's sha256) to OUT.json; "
                         "re-check them with 'tolerance verify OUT.json FILE'")
-    what = "profile plot" if feature == "line" else "deviation map"
-    param = "STRt" if feature == "line" else "FLTt"
     p.add_argument("--html", metavar="OUT.html",
-                   help=f"write a printable HTML report (header, references, parameters, "
-                        f"decision, the {what} as SVG, contacts, verification, provenance, "
-                        "signature lines)")
+                   help=f"write a printable HTML report ({contents})")
     p.add_argument("--pdf", metavar="OUT.pdf",
                    help=f"write the report as PDF (the {what}, vector, and the text report; "
                         "needs matplotlib: pip install 'tolerance[report]')")
     add_force_argument(p, ("--certificate", "--html", "--pdf"))
-    p.add_argument("--part", metavar="TEXT",
-                   help="part or drawing identification for the --html and --pdf header")
     p.add_argument("--meta", action="append", metavar="KEY=VALUE",
                    help="report metadata (part, drawing, operator, instrument, probe, "
                         "temperature, customer or a free key); repeatable")
@@ -117,18 +130,16 @@ def _add_common(p, feature, axes):
                    help="unit of the input's coordinates (default mm); a label, stated in "
                         "every rendering, never converted")
     p.add_argument("--report-units", choices=UNITS, metavar="{" + ",".join(UNITS) + "}",
-                   help=f"unit of {param}/p/v/q in the --html/--pdf report, --tolerance and "
-                        "--uncertainty (default: --units)")
+                   help=f"unit of the {param} in the report, --tolerance and --uncertainty "
+                        "(default: --units; converted exactly)")
     p.add_argument("--tolerance", type=decimal_text, metavar="T",
                    help=f"{param} limit T > 0 in the report unit: adds an ISO 14253-1 decision")
     p.add_argument("--uncertainty", type=decimal_text, metavar="U",
                    help="expanded measurement uncertainty U (k = 2), 0 <= U < T (needs "
                         "--tolerance)")
-    p.add_argument("--decision-reference", choices=FLAT_DECISION_REFERENCES, default=None,
-                   help=f"whose {param} is compared with T (default MZ, the ISO default "
-                        "association; needs --tolerance)")
-    p.add_argument("--strict", action="store_true",
-                   help="exit 5 unless conformance is proved (needs --tolerance)")
+    p.add_argument("--decision-reference", choices=references, default=None,
+                   help=f"whose {param} is compared with T (default MZ, {why}; needs "
+                        "--tolerance)")
 
 
 def drop_constant_column(ps):
