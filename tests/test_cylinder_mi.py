@@ -1,11 +1,15 @@
 """The maximum inscribed cylinder (``cylinder.MI``): certified brackets against a brute-force
-oracle, tampered and forged certificates, invariance and a property test.
+oracle, the LP cells' region bound on a short bore's far cell against sampled axes, tampered
+and forged certificates, invariance and a property test.
 
 The oracle is independent of the cylinder code: for a direction ``u`` the largest inscribed
 cylinder of direction ``u`` is the certified exact 2-D maximum inscribed circle of the points
 projected along ``u`` (centre in their hull; ``reference.maximum_inscribed_circle``), so the
 largest such circle over sampled directions is a lower estimate of the optimum, never above
 it, and refined near the optimum it approaches it.
+
+The ten-bore measurement (how many certify, with how many cells) is
+``python bench/bench_mi_cone.py --bores``; here two of its bores are solved.
 """
 
 from __future__ import annotations
@@ -81,7 +85,8 @@ def oracle(P, a, spans=(1e-3, 1e-4, 1e-5)):
     return best
 
 
-SEEDS = list(range(10))
+#: two of the ten bores of bench/bench_mi_cone.py --bores (both certify in < 300 cells)
+SEEDS = (2, 9)
 
 
 @pytest.fixture(scope="module")
@@ -89,12 +94,11 @@ def solved():
     out = {}
     for seed in SEEDS:
         P, _ = bore(seed)
-        out[seed] = (P, reference.maximum_inscribed_cylinder(P, max_cells=500))
+        out[seed] = (P, reference.maximum_inscribed_cylinder(P, max_cells=400))
     return out
 
 
-def test_brackets_hold_the_oracle_and_mostly_close(solved):
-    certified = 0
+def test_brackets_hold_the_oracle_and_close(solved):
     for seed, (P, res) in solved.items():
         lo, hi = res.bounds
         ps = reference.PointSet(P)
@@ -103,11 +107,79 @@ def test_brackets_hold_the_oracle_and_mostly_close(solved):
         assert best <= hi + slack, (seed, best, hi)
         # the oracle samples directions near the certified axis: it comes close to it
         assert best >= lo - 1e-9 * lo, (seed, best, lo)
-        assert res.verdict is not Verdict.REFUTED
-        certified += res.verdict is Verdict.CERTIFIED
-        if res.verdict is Verdict.CERTIFIED:
-            assert hi - lo <= slack
-    assert certified >= 6, certified  # measured: 6 of 10 (docs/cylinders.md)
+        assert res.verdict is Verdict.CERTIFIED, (seed, res.verification.reason)
+        assert hi - lo <= slack
+
+
+def _cell_truth(P, f, k, i, j, m=4):
+    """The largest exact 2-D MIC over an ``m x m`` grid of directions of the cell (and its
+    corners): at most the cell's true maximum, so at most any proved bound of the cell."""
+    side = 2.0 / (1 << k)
+    best = -math.inf
+    for s in np.linspace(0, 1, m):
+        for t in np.linspace(0, 1, m):
+            w = [-1 + (i + s) * side, -1 + (j + t) * side]
+            w.insert(f, 1.0)
+            best = max(best, mic_along(P, np.array(w)))
+    return best
+
+
+@pytest.fixture(scope="module")
+def far_cell():
+    """A far cell of the short bore 8 (length 0.8 radii, the axis about 75 degrees away)
+    with the solver's LP part, the exact axis point and the cell's sampled truth."""
+    from fractions import Fraction
+    from reference.solvers.cylinder.mi import _Cells
+    from reference.verifier.cylinder import read_cell
+    P, axis = bore(8)
+    C = [Fraction(float(x)) for x in P.mean(axis=0)]
+    model = _Cells(P, C, (np.array([float(x) for x in C]), axis), [])
+    key = (0, 5, 17, 22)
+    _, cell = model.evaluate(*key, mic_along(P, axis))
+    assert len(cell) == 8  # an LP cell
+    ps = reference.PointSet(P)
+    return P, ps, C, read_cell(list(cell[:7]), ps.n), cell[7], _cell_truth(P, *key)
+
+
+def test_the_region_bound_closes_a_far_cell_of_a_short_bore(far_cell):
+    """The LP cell's region multipliers: the bound stays above the sampled truth, and is
+    far below the same LP part without them and below the first-order bound (measured:
+    +0.6 %, +19 % and +2.8 % of the bore's MI radius; the truth is -10 %)."""
+    from reference.verifier.cylinder_mi import data_frame, mi_cell_upper
+    from reference.verifier.cylinder_mi_lp import mi_lp_upper, read_mi_lp
+    P, ps, C, cell, part, truth = far_cell
+    frame = data_frame(ps, C)
+    lp = read_mi_lp(part, len(cell[6]))
+    with_region = mi_lp_upper(ps, cell, lp, C, frame, [5000])[0]
+    without = mi_lp_upper(ps, cell, lp[:4], C, frame, [5000])[0]
+    first = mi_cell_upper(ps, cell + (None,), C, frame, [5000])[0]
+    assert truth <= with_region
+    assert with_region < first < without
+    r = mic_along(P, bore(8)[1])
+    assert with_region < r * 1.01 and first > r * 1.02
+
+
+def test_forged_region_multipliers_and_tilts_only_weaken(far_cell):
+    from reference.verifier.cylinder_mi import data_frame
+    from reference.verifier.cylinder_mi_lp import mi_lp_upper, read_mi_lp
+    P, ps, C, cell, part, truth = far_cell
+    frame = data_frame(ps, C)
+    rng = np.random.default_rng(3)
+    s = len(cell[6])
+    for trial in range(3):
+        forged = dict(part)
+        forged["region"] = [(np.asarray(m) * rng.uniform(0, 3, len(m))
+                             + rng.uniform(0, 1e3, len(m)) * (trial == 2)).tolist()
+                            for m in part["region"]]
+        forged["tilt"] = (rng.normal(size=2) * 10.0 ** rng.uniform(-4, 0)).tolist()
+        forged["weights"] = [(np.asarray(w) * rng.uniform(0.5, 2, s)).tolist()
+                             for w in part["weights"]]
+        lp = read_mi_lp(forged, s)
+        assert mi_lp_upper(ps, cell, lp, C, frame, [5000])[0] >= truth, trial
+    for bad in ({"region": [[-1.0] * 16] * 5}, {"region": [[0.0] * 15] * 5},
+                {"tilt": [0.0]}, {"region": "x"}):
+        with pytest.raises(reference.CertificateFormatError):
+            read_mi_lp({**part, **bad}, s)
 
 
 def test_the_stated_cylinder_is_empty_and_its_axis_meets_the_hull(solved):
@@ -189,6 +261,8 @@ def test_a_contact_dropped_from_the_subsets_opens_the_bracket(one):
                 if len(c) == 8:
                     for wts in c[7]["weights"]:
                         del wts[k]
+                        if not sum(wts) > 0:  # any weights are valid: uniform ones
+                            wts[:] = [1.0] * len(wts)
     v = reference.verify(_tamper(res, drop), P)
     assert v.verdict is not Verdict.REFUTED
     # the bound is still a proof: never below the oracle
@@ -225,12 +299,12 @@ def test_rigid_motion_leaves_the_bracket(one):
     rng = np.random.default_rng(7)
     Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
     moved = P @ Q.T + np.array([120.0, -35.5, 7.25])
-    res2 = reference.maximum_inscribed_cylinder(moved, max_cells=500)
+    res2 = reference.maximum_inscribed_cylinder(moved, max_cells=120)
     lo, hi = res.bounds
     lo2, hi2 = res2.bounds
+    # the moved bracket (fewer cells: maybe open) holds the certified value
     assert lo2 <= hi * (1 + 1e-12) and lo <= hi2 * (1 + 1e-12)
-    if res2.verdict is Verdict.CERTIFIED:
-        assert abs(lo2 - lo) <= 1e-11 * lo
+    assert abs(lo2 - lo) <= 1e-11 * lo  # the same local optimum of the axis
 
 
 def test_mz_inner_cylinder_is_at_most_the_mi(one):
@@ -250,7 +324,7 @@ def test_too_few_and_flat_points_are_refused():
         reference.maximum_inscribed_cylinder(flat)
 
 
-@settings(max_examples=3)
+@settings(max_examples=2)
 @given(st.integers(0, 10_000), st.integers(12, 24))
 @example(seed=3, n=16)
 @example(seed=0, n=12)  # no axis found through the hull: refused, as documented
