@@ -614,7 +614,8 @@ def _reference_rows(report: ElementReport) -> list[str]:
 _ELEMENT_CSS = ("#references td.num { font-size: 7.5pt; padding: 0.5mm 0.8mm; }"
                 "#verification td.num { white-space: normal; word-break: break-all; "
                 "width: 38mm; } #verification td.num .small { word-break: normal; }"
-                "#verification td:nth-child(3) { width: 15mm; }")
+                "#verification td.num:nth-child(3) { width: 17mm; white-space: nowrap; "
+                "word-break: normal; }")
 
 
 #: the form's name with a soft hyphen (a narrow column may break it there)
