@@ -1,8 +1,12 @@
 """Helpers shared by the CLI tests."""
 
+import contextlib
+import io
 import os
+import shutil
 import signal
 import subprocess
+from pathlib import Path
 
 import pytest
 
@@ -21,6 +25,24 @@ def write(tmp_path, name, text):
     p = tmp_path / name
     p.write_text(text, encoding="utf-8")
     return p
+
+
+def issue_certificate(folder, name, text):
+    """Write ``text`` to ``folder/name`` and run ``tolerance circle`` on it in-process with
+    ``--certificate folder/cert.json`` (its printout discarded); (data, certificate) paths.
+
+    For a module-scoped fixture: the tests take copies (:func:`copies`) and edit those."""
+    data = write(folder, name, text)
+    cert = folder / "cert.json"
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        rc = main(["circle", str(data), "--certificate", str(cert)])
+    assert rc == 0, rc
+    return data, cert
+
+
+def copies(tmp_path, *paths):
+    """Copies of the files ``paths`` under ``tmp_path``, same names, same bytes."""
+    return tuple(Path(shutil.copyfile(p, tmp_path / Path(p).name)) for p in paths)
 
 
 def signed_zeros(doc) -> list:

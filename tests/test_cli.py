@@ -17,7 +17,7 @@ from scipy.optimize import least_squares
 
 from tolerance import load_example
 from tolerance.cli import EXIT_INVALID_INPUT, EXIT_NOT_CERTIFIED, EXIT_OK, EXIT_USAGE, main
-from cli_helpers import run, write
+from cli_helpers import copies, issue_certificate, run, write
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -287,13 +287,16 @@ def test_output_directory_missing_exits_3(capsys, tmp_path):
 
 # --------------------------------------------------------------------------- verify
 
+@pytest.fixture(scope="module")
+def issued_once(tmp_path_factory):
+    return issue_certificate(tmp_path_factory.mktemp("issued"), "pts.csv",
+                             "x,y\n" + alternating_circle(14, (250.0, -80.0), 12.0, 0.004))
+
+
 @pytest.fixture
-def issued(capsys, tmp_path):
-    data = write(tmp_path, "pts.csv", "x,y\n" + alternating_circle(14, (250.0, -80.0), 12.0, 0.004))
-    cert = tmp_path / "cert.json"
-    rc, _, _ = run(capsys, "circle", str(data), "--certificate", str(cert))
-    assert rc == EXIT_OK
-    return data, cert
+def issued(tmp_path, issued_once):
+    """Points and their certificates, issued once for the module; the test's own copies."""
+    return copies(tmp_path, *issued_once)
 
 
 def test_verify_fresh_certificate_exits_0(capsys, issued):
@@ -417,17 +420,23 @@ def test_console_script_exit_codes(tmp_path):
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
-def test_console_script_out_of_tolerance_exits_5(tmp_path):
+def test_console_script_out_of_tolerance_exits_5(capsys):
     # Jywe's certified MZC RONt is 8.5374644 um (docs/circles.md): T = 8 um, U = 0.5 um puts
     # it above T + U = 8.5 um, nonconformance proved; T = 9.5 um puts it below T - U = 9 um
+    # exit 5 through the console script; 0 and 2 in-process (test_console_script_exit_codes
+    # runs the script to exit 0 and 2)
     script = _console_script()
     assert script, "the 'tolerance' console script is not installed: pip install '.[test]'"
-    base = [script, "circle", "--example", "jywe1999", "--report-units", "um",
-            "--uncertainty", "0.5", "--tolerance"]
-    proc = subprocess.run(base + ["8"], capture_output=True, text=True, timeout=120)
+    base = ["circle", "--example", "jywe1999", "--report-units", "um", "--uncertainty", "0.5",
+            "--tolerance"]
+    proc = subprocess.run([script, *base, "8"], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 5 and "part          nonconformance proved" in proc.stdout
-    proc = subprocess.run(base + ["9.5"], capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0 and "part          conformance proved" in proc.stdout
-    proc = subprocess.run(base + ["0.4"], capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 2 and "less than the tolerance" in proc.stderr
-    assert "Traceback" not in proc.stderr
+    rc, out, _ = run(capsys, *base, "9.5")
+    assert rc == EXIT_OK and "part          conformance proved" in out
+    try:  # a usage error: argparse's exit, or the code returned
+        rc = main([*base, "0.4"])
+    except SystemExit as exc:
+        rc = exc.code
+    err = capsys.readouterr().err
+    assert rc == EXIT_USAGE and "less than the tolerance" in err
+    assert "Traceback" not in err

@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 from tolerance.cli import EXIT_INVALID_INPUT, EXIT_NOT_CERTIFIED, EXIT_OK, EXIT_USAGE, main
+from cli_helpers import copies, issue_certificate
 
 
 def run(capsys, *argv):
@@ -95,11 +96,20 @@ def drill_points(d: Path):
     return files
 
 
+_DRILL_PNG: list = []  # the rendered image's bytes, once per process (seeded: the same)
+
+
 def drill_png(path: Path):
-    from tolerance.drill import render_drill, save_rendered
-    r = render_drill(width=220, height=220, center=(110, 110), semi_axes=(90, 90), offset=18,
-                     chisel=8, corner_radii=(4, 4), noise=0.5)
-    save_rendered(r, path)
+    """A rendered drill tip (seeded noise) at ``path``: rendered by the first call, the
+    same bytes copied by the others (15 matrix cases read it)."""
+    if not _DRILL_PNG:
+        from tolerance.drill import render_drill, save_rendered
+        r = render_drill(width=220, height=220, center=(110, 110), semi_axes=(90, 90),
+                         offset=18, chisel=8, corner_radii=(4, 4), noise=0.5)
+        save_rendered(r, path)
+        _DRILL_PNG.append(path.read_bytes())
+    else:
+        path.write_bytes(_DRILL_PNG[0])
 
 
 SYNTH = ["--size", "120", "120", "--center", "60", "60", "--semi-axes", "50", "50",
@@ -644,12 +654,15 @@ def test_a_30000_by_30000_png_is_refused_from_its_header(capsys, tmp_path):
 
 # --------------------------------------------------------------------------- verify
 
+@pytest.fixture(scope="module")
+def issued_once(tmp_path_factory):
+    return issue_certificate(tmp_path_factory.mktemp("issued"), "pts.csv", circle_csv())
+
+
 @pytest.fixture
-def issued(capsys, tmp_path):
-    data = _w(tmp_path, "pts.csv", circle_csv())
-    cert = tmp_path / "cert.json"
-    assert run(capsys, "circle", data, "--certificate", cert)[0] == EXIT_OK
-    return data, cert
+def issued(tmp_path, issued_once):
+    """Points and their certificates, issued once for the module; the test's own copies."""
+    return copies(tmp_path, *issued_once)
 
 
 def test_verify_accepts_a_byte_order_mark(capsys, issued):
