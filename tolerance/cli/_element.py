@@ -92,6 +92,15 @@ nonconformance proved.
 """
 
 
+_CELLS_HELP = {
+    "cylinder": "cells of the branch and bound over axis directions for the MZ, MC and MI "
+                "brackets (default 400, at most 1000, the verifier's limit; more cells, a "
+                "narrower bracket, a longer run)",
+    "cone": "direction cells for the MZ bracket's lower bound (default 3: the zone and a "
+            "lower bound of 0, in seconds; 48 or more run the branch and bound, about 0.1 to "
+            "0.3 s a cell, a few hundred for a positive lower bound; at most 1000)"}
+
+
 def register(subparsers) -> None:
     for element in _METHODS:
         form, what, least = _WHAT[element]
@@ -106,18 +115,9 @@ def register(subparsers) -> None:
             "header, references and what each verdict means, decision, deviation map as "
             "SVG, verification with the proved brackets, provenance, signature lines")
         p.set_defaults(part=None, strict=False)
-        if element == "cylinder":
-            p.add_argument("--cells", type=_positive_int, default=DEFAULT_CELLS["cylinder"],
-                           metavar="N", help="cells of the branch and bound over axis directions for the "
-                                "MZ, MC and MI brackets (default 400, at most 1000, the "
-                                "verifier's limit; more cells, a narrower bracket, a longer "
-                                "run)")
-        if element == "cone":
-            p.add_argument("--cells", type=_positive_int, default=DEFAULT_CELLS["cone"],
-                           metavar="N", help="direction cells for the MZ bracket's lower bound (default "
-                                "3: the zone and a lower bound of 0, in seconds; 48 or more "
-                                "run the branch and bound, about 0.1 to 0.3 s a cell, a few "
-                                "hundred for a positive lower bound; at most 1000)")
+        if element in DEFAULT_CELLS:
+            p.add_argument("--cells", type=_positive_int, default=DEFAULT_CELLS[element],
+                           metavar="N", help=_CELLS_HELP[element])
         p.set_defaults(func=_run, _parser=p, _element=element)
 
 

@@ -273,12 +273,8 @@ class ElementReport(FlatReport):
 
         Examples
         --------
-        >>> import reference
-        >>> from reference.solvers.results3d import SphereResult
-        >>> from tolerance.report._element_report import element_full_report
-        >>> pts = reference.validate_points([[1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, 0, 1]], dim=3)
-        >>> rep = element_full_report("sphere", pts, {"LS": SphereResult(
-        ...     "LS", (0.0, 0.0, 0.0), 1.0, 1.0, 1.0, 0.0)}, units="in")
+        >>> import tolerance
+        >>> rep = tolerance.sphericity([[1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, 0, 1]], units="in")
         >>> rep.to_text().splitlines()[-2][:22]
         'units: input in (centr'
         """
@@ -289,12 +285,8 @@ class ElementReport(FlatReport):
 
         Examples
         --------
-        >>> import reference
-        >>> from reference.solvers.results3d import SphereResult
-        >>> from tolerance.report._element_report import element_full_report
-        >>> pts = reference.validate_points([[1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, 0, 1]], dim=3)
-        >>> doc = element_full_report("sphere", pts, {"LS": SphereResult(
-        ...     "LS", (0.0, 0.0, 0.0), 1.0, 1.0, 1.0, 0.0)}).to_json()
+        >>> import tolerance
+        >>> doc = tolerance.sphericity([[1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, 0, 1]]).to_json()
         >>> doc["schema"], doc["units"]["input"], doc["decision"]
         ('tolerance.sphere/1', 'mm', None)
         """
@@ -306,12 +298,8 @@ class ElementReport(FlatReport):
 
         Examples
         --------
-        >>> import reference
-        >>> from reference.solvers.results3d import SphereResult
-        >>> from tolerance.report._element_report import element_full_report
-        >>> pts = reference.validate_points([[1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, 0, 1]], dim=3)
-        >>> page = element_full_report("sphere", pts, {"LS": SphereResult(
-        ...     "LS", (0.0, 0.0, 0.0), 1.0, 1.0, 1.0, 0.0)}).to_html()
+        >>> import tolerance
+        >>> page = tolerance.sphericity([[1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, 0, 1]]).to_html()
         >>> page.startswith("<!DOCTYPE html>"), 'id="deviation-map"' in page
         (True, True)
         """
@@ -323,12 +311,8 @@ class ElementReport(FlatReport):
 
         Examples
         --------
-        >>> import reference
-        >>> from reference.solvers.results3d import SphereResult
-        >>> from tolerance.report._element_report import element_full_report
-        >>> pts = reference.validate_points([[1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, 0, 1]], dim=3)
-        >>> element_full_report("sphere", pts, {"LS": SphereResult(
-        ...     "LS", (0.0, 0.0, 0.0), 1.0, 1.0, 1.0, 0.0)}).to_pdf()[:5]
+        >>> import tolerance
+        >>> tolerance.sphericity([[1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, 0, 1]]).to_pdf()[:5]
         b'%PDF-'
         """
         return _to_pdf(self)
