@@ -39,10 +39,10 @@ from ._decision import (NOT_PROVED, UNIT_DEFINITIONS, UNIT_SYMBOLS, Decision, _u
                         check_limits, classify, unit_factor)
 from ._element import ELEMENTS, contacts_text, element_report, format_element_report
 from ._flat_plot import _ticks, colour
-from ._flat_report import (FlatReport, _check_digits, _length, header_table, notes_section,
-                           numerical_uncertainty, pdf_pages, provenance_section,
-                           report_header_lines, verification_section, warnings_section,
-                           wrap_lines)
+from ._flat_report import (FlatReport, _check_digits, _length, decision_section,
+                           header_table, notes_section, numerical_uncertainty, pdf_pages,
+                           provenance_section, report_header_lines, verification_section,
+                           warnings_section, wrap_lines)
 from ._flat_report import _decision_rows as _flat_decision_rows, _to_json as _flat_to_json
 from ._html import APPROVAL_ROLES, _e, approval_section, page_start
 from ._meta import check_meta
@@ -640,18 +640,9 @@ def _to_html(report: ElementReport) -> str:
       "brackets, unrounded, under Verification.</p>")
     w("</section>")
 
-    d = report.decision
-    if d is not None:
-        w("<section>")
-        w(f"<h2>Decision on the {_e(d.reference)} {_e(form)}</h2>")
-        w('<table class="meta" id="decision">')
-        for label, text in _decision_rows(report, symbols=True):
-            cell = (f'<b class="result">{_e(d.result)}</b>{_e(text[len(d.result):])}'
-                    if label == "part" else _e(text))
-            w(f"<tr><th>{_e(label.capitalize())}</th><td>{cell}</td></tr>")
-        w(f'<tr><th>Rule</th><td class="small">{_e(_rule(report))}</td></tr>')
-        w("</table>")
-        w("</section>")
+    if report.decision is not None:
+        out += decision_section(report.decision, form, _decision_rows(report, symbols=True),
+                                _rule(report))
 
     data = _plot_data(report)
     w('<section id="plot">')

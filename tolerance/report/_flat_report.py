@@ -899,6 +899,29 @@ def verification_section(refs, note, label=None) -> list[str]:
     return out + ["</table>", f'<p class="small">{_e(note)}</p>', "</section>"]
 
 
+def decision_section(d, name, rows, rule) -> list[str]:
+    """The *Decision* section of the decision ``d`` on the form value ``name``: its
+    ``(label, text)`` rows (the ``part`` row's result in bold) and the ``rule``.
+
+    Examples
+    --------
+    >>> import tolerance
+    >>> rep = tolerance.straightness([["0", "0"], ["1", "0.5"], ["2", "0"], ["3", "0.25"]],
+    ...                              tolerance="0.6")
+    >>> html = decision_section(rep.decision, "STRt", [("part", "conformance proved: x")], "R")
+    >>> html[1], html[3]
+    ('<h2>Decision on the MZ STRt</h2>', '<tr><th>Part</th><td><b class="result">conformance proved</b>: x</td></tr>')
+    """
+    out = ["<section>", f"<h2>Decision on the {_e(d.reference)} {_e(name)}</h2>",
+           '<table class="meta" id="decision">']
+    for label, text in rows:
+        cell = (f'<b class="result">{_e(d.result)}</b>{_e(text[len(d.result):])}'
+                if label == "part" else _e(text))
+        out.append(f"<tr><th>{_e(label.capitalize())}</th><td>{cell}</td></tr>")
+    return out + [f'<tr><th>Rule</th><td class="small">{_e(rule)}</td></tr>', "</table>",
+                  "</section>"]
+
+
 def _to_html(report: FlatReport) -> str:
     std, ls_term, mz_term, what = _ISO[report.feature]
     doc = report.document
@@ -975,19 +998,9 @@ def _to_html(report: FlatReport) -> str:
           f"{_e(names[2])} = \u2212min e, {_e(names[3])} = root mean square of e.</p>")
     w("</section>")
 
-    d = report.decision
-    if d is not None:
-        w("<section>")
-        w(f"<h2>Decision on the {_e(d.reference)} {_e(names[0])}</h2>")
-        w('<table class="meta" id="decision">')
-        for label, text in _decision_rows(report, symbols=True):
-            cell = (f'<b class="result">{_e(d.result)}</b>{_e(text[len(d.result):])}'
-                    if label == "part" else _e(text))
-            w(f"<tr><th>{_e(label.capitalize())}</th><td>{cell}</td></tr>")
-        w(f'<tr><th>Rule</th><td class="small">{_e(flat_decision_rule(report.feature))}'
-          "</td></tr>")
-        w("</table>")
-        w("</section>")
+    if report.decision is not None:
+        out += decision_section(report.decision, names[0], _decision_rows(report, symbols=True),
+                                flat_decision_rule(report.feature))
 
     _plot_html(report, w)
 
