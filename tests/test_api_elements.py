@@ -207,3 +207,13 @@ def test_line_and_plane_warnings_on_stderr(tmp_path, capsys, feature, rows):
     # --json: the same warnings on stderr, the document on stdout
     rc, out, err = run(capsys, feature, str(f), "--json")
     assert err.count("warning:") == len(warnings) and json.loads(out)["schema"]
+
+
+def test_default_cell_budgets_are_the_commands():
+    import inspect
+
+    from tolerance.cli._main import _parser_for
+
+    for element, api in (("cylinder", tolerance.cylindricity), ("cone", tolerance.conicity)):
+        cli_default = _parser_for([element]).parse_args([element, "FILE"]).cells
+        assert inspect.signature(api).parameters["cells"].default == cli_default
