@@ -76,15 +76,15 @@ def test_geometric_fit_agrees_with_the_construction_and_every_published_digit(ca
                               uncertainty=case.uncertainty, mpe=MPE0)
             assert g.passed, (case.id, g.message)
             assert list(g.parameters) == ["position", "orientation", "size", "form"]
-    assert 0 < worst <= 1e-12  # measured 2.6e-13 (30-degree arc); 1.3e-15 from 90 degrees
+    assert 0 < worst <= 1e-12  # measured 1.0e-13 (30-degree arc); 1.3e-15 from 90 degrees
 
 
 def test_geometric_fit_on_a_thirty_degree_arc_converges(cases):
     """The 30-degree arc (43 points): converged (first-order test) within the default
-    iterations, 25 with the geodesic acceleration (174 without, more than the default 100),
-    and after the compensated refinement 2.6e-13 of the size from the constructed ellipse
-    (2.4e-12 at the float64 fixed point); the same fit capped at 5 iterations says it has
-    not converged, and why."""
+    iterations, 28 with the geodesic acceleration (174 without, more than the default 100),
+    and after the compensated refinement 1.0e-13 of the size from the constructed ellipse
+    (2.4e-12 at the float64 fixed point; 1.0e-13 is how far the float64 points' own LS
+    ellipse is); the same fit capped at 5 iterations says it has not converged, and why."""
     case = cases["partial-arc"][3]
     assert case.parameters["span_deg"] == 30
     xy = _unrounded(case)
@@ -115,13 +115,14 @@ def test_the_first_order_test_on_constructed_ellipses(cases):
 def test_geometric_fit_on_short_arcs_against_forty_digits(cases):
     """Against the 40-digit LS ellipse of the same float64 points (the generator's
     Gauss-Newton, another code path), relative to the size plus the centre's distance from
-    the origin: the 30-degree arc within 1e-12 (measured 1.6e-13; the float64 fixed point
-    alone is 2.3e-12 away: the residuals' and the gradient's rounding, amplified by the
-    condition of the arc), the 90-degree arc within 1e-14."""
+    the origin: within 1e-14 (measured 9e-17 on the 30-degree arc, 3.5e-16 on the 90-degree
+    one; the float64 fixed point alone is 2.3e-12 away on the 30-degree arc: the rounding
+    of the residuals, of the Jacobian rows and of J^T d, amplified by the arc's
+    condition)."""
     import mpmath as mp
 
     from conformance._ellipse import _DPS, _ls_ellipse
-    for case, limit in ((cases["partial-arc"][3], 1e-12), (cases["partial-arc"][2], 1e-14)):
+    for case, limit in ((cases["partial-arc"][3], 1e-14), (cases["partial-arc"][2], 1e-14)):
         xy = _unrounded(case)
         con = case.constructed
         with mp.workdps(_DPS):

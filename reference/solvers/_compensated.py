@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["two_sum", "two_prod", "dot2", "circle_residual_sums"]
+__all__ = ["two_sum", "two_prod", "dot2", "dd_add", "dd_mul", "dd_div", "dd_sqrt",
+           "circle_residual_sums"]
 
 _SPLIT = 134217729.0  # 2^27 + 1, Dekker's splitter for 53-bit significands
 
@@ -77,6 +78,65 @@ def dot2(A, x):
         lo = lo + err.sum(axis=1)
     hi, err = two_sum(p[:, 0], lo)
     return hi, err
+
+
+def dd_mul(xh, xl, yh, yl):
+    """``(xh + xl) (yh + yl)`` as a two-float ``(h, l)``: TwoProduct of the leading parts
+    plus the cross terms (``xl yl`` dropped), relative error about ``4 u^2`` when the
+    trailing parts are at most ``u`` of the leading ones (Dekker 1971, mul2).
+
+    Examples
+    --------
+    >>> h, l = dd_mul(1.0 + 2.0 ** -30, 0.0, 1.0 + 2.0 ** -30, 0.0)
+    >>> float(h) == 1.0 + 2.0 ** -29, float(l) == 2.0 ** -60
+    (True, True)
+    """
+    h, e = two_prod(xh, yh)
+    return h, e + (xh * yl + xl * yh)
+
+
+def dd_add(xh, xl, yh, yl):
+    """``(xh + xl) + (yh + yl)`` as a two-float ``(h, l)`` (TwoSum of the leading parts,
+    the trailing ones added to the error; Dekker 1971, add2 without renormalisation).
+
+    Examples
+    --------
+    >>> h, l = dd_add(1.0, 2.0 ** -60, -1.0, 2.0 ** -61)
+    >>> float(h), float(l) == 1.5 * 2.0 ** -60
+    (0.0, True)
+    """
+    h, e = two_sum(xh, yh)
+    return h, e + (xl + yl)
+
+
+def dd_div(xh, xl, yh, yl):
+    """``(xh + xl) / (yh + yl)`` as a two-float: the float quotient ``q`` and the exact
+    remainder ``x - q yh`` (TwoProduct) corrected by ``xl - q yl``, divided by ``yh``.
+
+    Examples
+    --------
+    >>> h, l = dd_div(1.0, 0.0, 3.0, 0.0)
+    >>> abs(float(h) + float(l) - 1 / 3) < 1e-16, 0 < abs(float(l)) < 1e-16
+    (True, True)
+    """
+    q = np.divide(xh, yh)
+    p, e = two_prod(q, yh)
+    return q, (((xh - p) - e) + (xl - q * yl)) / yh
+
+
+def dd_sqrt(xh, xl):
+    """``sqrt(xh + xl)`` as a two-float: the float root ``r`` and one Newton correction
+    ``(x - r^2) / (2 r)`` with ``r^2`` by TwoProduct (``x > 0``).
+
+    Examples
+    --------
+    >>> h, l = dd_sqrt(2.0, 0.0)
+    >>> float(h) == 2 ** 0.5, 0 < abs(float(l)) < 2e-16
+    (True, True)
+    """
+    r = np.sqrt(xh)
+    p, e = two_prod(r, r)
+    return r, (((xh - p) - e) + xl) / (2.0 * r)
 
 
 def _split(a):

@@ -113,8 +113,10 @@ def _geom_normal_eqs_compensated(data, p):
     differences of the leading parts (exact near the curve) plus the trailing ones.  The
     distance is stationary in ``t_i`` at the foot, so the float foot costs only its square:
     ``d_i`` is correct to a few ``u |d_i|`` plus ``u^2 R`` (float64: ``u R``, ``R`` the
-    magnitude of the coordinates).  The Jacobian stays float64 (it sets the rate, not the
-    fixed point, of Gauss-Newton).  Returns ``(cost, J^T J, J^T d)``."""
+    magnitude of the coordinates).  The Jacobian rows are two-float sums too
+    (:func:`_jacobian_compensated`) and ``J^T d`` is summed by Dot2 and ``math.fsum``:
+    both the residuals and the rows set the fixed point of Gauss-Newton.  ``J^T J`` is the
+    float64 one (it sets only the rate).  Returns ``(cost, J^T J, J^T d)``."""
     from reference.solvers._compensated import dot2, two_prod, two_sum
     h, k, a, b, t = p
     parts = []
@@ -154,14 +156,45 @@ def _geom_normal_eqs_compensated(data, p):
         nu /= nn
         nw /= nn
         d = nu * du + nw * dw
-        J = _jacobian(c, s, fu, fw, cu, sw, nu, nw)
+        J, Jl = _jacobian_compensated(c, s, a, b, (uh, ul), (wh, wl), cu, sw, half)
         cost += float(d @ d)
         JTJ += J @ J.T
         gh, gl = dot2(J, d)
-        parts.append(gh)
-        parts.append(gl)
+        parts += [gh, gl, Jl @ d]
     g = np.array([math.fsum(q[j] for q in parts) for j in range(5)])
     return cost, JTJ, g
+
+
+def _jacobian_compensated(c, s, a, b, U, W, cu, sw, half):
+    """The Jacobian rows of :func:`_jacobian` as two-float sums ``(J, Jl)``, from a foot
+    made accurate first: ``(C, S) = (cu, sw)(1 - half)`` exactly on the unit circle, then
+    one Newton step on the foot equation ``g(t) = (b^2 - a^2) S C + a U S - b W C = 0``
+    (``g`` in two-float arithmetic from the two-float local point ``U, W``: the float foot
+    is only within ``u`` of the root), ``C -= S dt``, ``S += C dt``; the normal and the
+    rows then in two-float arithmetic (:func:`reference.solvers._compensated.dd_mul` and
+    friends).  The gradient's fixed point needs the rows to better than ``u``: their
+    float64 rounding, weighted by the residuals and amplified by the condition of a short
+    arc, moves the LS ellipse by ~1e-13 of its size."""
+    from reference.solvers._compensated import dd_add, dd_div, dd_mul, dd_sqrt, two_prod
+    Ch, Cl = cu, -cu * half
+    Sh, Sl = sw, -sw * half
+    e2 = dd_add(*two_prod(b, b), *(-x for x in two_prod(a, a)))    # b^2 - a^2
+    aU = dd_mul(a, 0.0, *U)
+    bW = dd_mul(b, 0.0, *W)
+    gt = dd_add(*dd_mul(*e2, *dd_mul(Sh, Sl, Ch, Cl)), *dd_mul(*aU, Sh, Sl))
+    gt = dd_add(*gt, *(-x for x in dd_mul(*bW, Ch, Cl)))
+    dg = e2[0] * (Ch * Ch - Sh * Sh) + aU[0] * Ch + bW[0] * Sh
+    dt = -(gt[0] + gt[1]) / dg
+    C = (Ch, Cl - Sh * dt)
+    S = (Sh, Sl + Ch * dt)
+    bC, aS = dd_mul(b, 0.0, *C), dd_mul(a, 0.0, *S)
+    N = dd_sqrt(*dd_add(*dd_mul(*bC, *bC), *dd_mul(*aS, *aS)))
+    n0, n1 = dd_div(*bC, *N), dd_div(*aS, *N)
+    cn0, sn0, cn1, sn1 = (dd_mul(r, 0.0, *q) for r, q in ((c, n0), (s, n0), (c, n1), (s, n1)))
+    rows = [dd_add(*(-x for x in cn0), *sn1), dd_add(*(-x for x in sn0), *(-x for x in cn1)),
+            dd_mul(*(-x for x in n0), *C), dd_mul(*(-x for x in n1), *S),
+            dd_add(*dd_mul(*n0, *dd_mul(b, 0.0, *S)), *(-x for x in dd_mul(*n1, *dd_mul(a, 0.0, *C))))]
+    return np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
 
 
 _U = 2.0 ** -53          # unit roundoff of float64
@@ -202,8 +235,8 @@ def _stationarity(data, p, cost, JTJ, g):
 
 #: geodesic acceleration (:func:`_acceleration`) from this iteration on: the fits that
 #: need more are in a curved valley (short arcs: 174 iterations for a 30-degree arc
-#: without, 28 with)
-ACCELERATE_AFTER = 8
+#: without, 28 with); fits done within it (full ellipses: 3 to 9) never pay for it
+ACCELERATE_AFTER = 12
 
 
 def _lm(data, p, max_iter, lam=1e-3):
@@ -225,7 +258,7 @@ def _lm(data, p, max_iter, lam=1e-3):
     Returns ``(p, nit, msg, converged, J^T J at p)``."""
     cost, JTJ, g = _geom_normal_eqs(data, p)
     D = np.sqrt(np.maximum(np.diag(JTJ), 0.0))
-    nu, nit, prev, why = 2.0, 0, math.inf, None
+    nu, nit, prev, why, rows = 2.0, 0, math.inf, None, None
     for nit in range(max_iter + 1):
         D = np.maximum(D, np.sqrt(np.maximum(np.diag(JTJ), 0.0)))
         Ds = np.where(D > 0, D, 1.0)
@@ -246,7 +279,7 @@ def _lm(data, p, max_iter, lam=1e-3):
             break
         # the cost's own rounding: each d_i is computed within a few u R
         level = 64 * _U * (cost + math.sqrt(max(cost, 0.0) * data.n) * R)
-        accepted, rows = False, None
+        accepted, accel = False, nit >= ACCELERATE_AFTER
         for _ in range(60):
             try:
                 z = np.linalg.solve(A + lam * np.eye(5), -gs)
@@ -256,7 +289,7 @@ def _lm(data, p, max_iter, lam=1e-3):
                 lam, nu = max(lam, 1e-12) * nu, nu * 2
                 continue
             step = z / Ds
-            if nit >= ACCELERATE_AFTER:
+            if accel:
                 if rows is None:
                     rows = _rows(data.x, data.y, p)
                 acc = _acceleration(data, p, step, rows, A, lam, Ds)
@@ -270,7 +303,12 @@ def _lm(data, p, max_iter, lam=1e-3):
                 lam, nu = max(lam, 1e-12) * nu, nu * 2
                 continue
             pred = -(2 * float(gs @ z) + float(z @ A @ z))
-            cn, JTJn, gn = _geom_normal_eqs(data, pn)
+            if nit + 1 >= ACCELERATE_AFTER:   # keep the rows for the next acceleration
+                rows_n = _rows(data.x, data.y, pn)
+                cn, JTJn, gn = (float(rows_n[0] @ rows_n[0]), rows_n[1] @ rows_n[1].T,
+                                rows_n[1] @ rows_n[0])
+            else:
+                rows_n, (cn, JTJn, gn) = None, _geom_normal_eqs(data, pn)
             if pred <= level:
                 ok, rho = cn <= cost + level, 1.0
             else:
@@ -283,7 +321,7 @@ def _lm(data, p, max_iter, lam=1e-3):
         if not accepted:
             why = "no step decreases the cost"
             break
-        p, cost, JTJ, g = pn, cn, JTJn, gn
+        p, cost, JTJ, g, rows = pn, cn, JTJn, gn, rows_n
         lam *= max(0.1, 1 - (2 * rho - 1) ** 3)
         nu = 2.0
     gam = _stationarity(data, p, cost, JTJ, g)
