@@ -53,7 +53,7 @@ data.  MI is not monotone in the points (a subset has larger inscribed cylinders
 why the region comes from every point and the distances from the subset only.
 
 *LP cells* (:func:`reference.verifier.cylinder_mi_lp.mi_lp_upper`).  Near the optimal axis the displacement ``eps`` is
-first order in the cell's size; a cell with an eighth entry ``{center, h, weights}``
+first order in the cell's size; a cell with an eighth entry ``{center, h, weights, smax[, region, tilt]}``
 instead keeps the offset ``delta`` and the tilt ``tau`` of the axis as variables: every
 axis of the cell meets the plane ``o + span(e1, e2)`` at ``cbar + delta`` with the direction
 ``u0 + tau`` (``|tau| <= T``), and ``d(p_i, L) <= |P_i - delta - w_i tau|``.  For ``|delta|
@@ -61,7 +61,10 @@ axis of the cell meets the plane ``o + span(e1, e2)`` at ``cbar + delta`` with t
 remainder) bounds the least distance (weak duality: any nonnegative weights); for the other
 offsets the first-order region argument with ``E = rho T`` holds outside the box.  The
 second-order remainder lets cells of ``~1e-7`` rad close where first-order cells need
-``~1e-12``.
+``~1e-12``.  Optional region multipliers (``region``) add the slacks of the half-planes of
+the region of traces to the weighted mean (only offsets inside it carry an axis), which
+bounds the far cells of short bores, whose largest empty circle sits on the hull's
+boundary; the optional ``tilt`` is where ``G(0)`` is bounded below.
 
 **Verdict.**  ``certified`` iff ``upper - lower <= slack`` exactly (``circle.gap_closed``,
 the circle verifiers' slack ``1e-12 min(lower, D) + 64 u D``); otherwise ``undecided`` with

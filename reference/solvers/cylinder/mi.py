@@ -391,14 +391,18 @@ class _Cells:
         b = b + 1e-12 * float(np.abs(b).max())
         # start: the contacts, the points nearest the axis' trace, a farthest-point sample
         r0 = np.hypot(P[:, 0], P[:, 1])
-        sub = list(dict.fromkeys(self.contacts + [int(t) for t in np.argsort(r0)[:4]]))
-        far = np.full(len(P), np.inf)
+        near4 = np.argpartition(r0, 3)[:4] if len(r0) > 4 else np.arange(len(r0))
+        sub = list(dict.fromkeys(self.contacts + [int(t) for t in near4[np.argsort(r0[near4])]]))
+        # the farthest-point sample runs on at most ~4096 points (all of them below that)
+        pool = np.arange(0, len(P), max(1, len(P) // 4096))
+        Pp = P[pool]
+        far = np.full(len(pool), np.inf)
         for t in sub:
-            far = np.minimum(far, np.hypot(*(P - P[t]).T))
+            far = np.minimum(far, np.hypot(*(Pp - P[t]).T))
         while len(sub) < 8:
-            t = int(np.argmax(far))
+            t = int(pool[int(np.argmax(far))])
             sub.append(t)
-            far = np.minimum(far, np.hypot(*(P - P[t]).T))
+            far = np.minimum(far, np.hypot(*(Pp - P[t]).T))
         best = (math.inf, None)
         while True:
             S = np.array(sorted(set(sub[:MAX_MI_CELL_SUBSET])))
