@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 from hypothesis import example, given, strategies as st
 
+from reference.exact import interval
 from reference.exact.interval import _dn, _up, Interval
 
 MAX = sys.float_info.max
@@ -26,6 +27,16 @@ EDGE = [0.0, -0.0, SUB, -SUB, 2.0 ** -1022, -(2.0 ** -1022), 2.0 ** -1022 - SUB,
 
 finite = st.floats(allow_nan=False, allow_infinity=False)
 anyf = st.floats(allow_nan=True, allow_infinity=True)
+
+
+@pytest.fixture(scope="module", autouse=True, params=["arithmetic", "nextafter"])
+def widening(request):
+    """Every test twice: all arrays through the arithmetic widening, then all through the
+    one-nextafter-step path (the module picks by size; both must enclose)."""
+    saved = interval._SMALL
+    interval._SMALL = -1 if request.param == "arithmetic" else 1 << 62
+    yield request.param
+    interval._SMALL = saved
 
 
 def _lo_ok(lo: float, exact) -> bool:
@@ -201,3 +212,85 @@ def test_shapes_are_kept(shape):
     iv = Interval(a) * Interval(a) + Interval(a)
     assert iv.lo.shape == shape and iv.hi.shape == shape
     assert np.all(iv.lo < 0.1 * 0.1 + 0.1) and np.all(iv.hi > 0.1 * 0.1 + 0.1)
+
+
+# ---------------------------------------------------------------- the circle kernels' pieces
+
+def _centres_row_by_row(X, Y, tri, p2):
+    """Candidate centres by the formulas of ``candidate_centres`` on each row's own points
+    (no shared pairs): the definition the pair-sharing code must reproduce."""
+    out_x, out_y = [], []
+    if len(tri):
+        ax, ay = X[tri[:, 0]], Y[tri[:, 0]]
+        bx, by = X[tri[:, 1]] - ax, Y[tri[:, 1]] - ay
+        cx, cy = X[tri[:, 2]] - ax, Y[tri[:, 2]] - ay
+        b2, c2 = bx.square() + by.square(), cx.square() + cy.square()
+        d = (bx * cy - by * cx) * 2.0
+        out_x.append(ax + (cy * b2 - by * c2) / d)
+        out_y.append(ay + (bx * c2 - cx * b2) / d)
+    if len(p2):
+        def bis(i, j):
+            rhs = (X[j].square() + Y[j].square() - X[i].square() - Y[i].square()) * 0.5
+            return X[j] - X[i], Y[j] - Y[i], rhs
+        a1, b1, c1 = bis(p2[:, 0], p2[:, 1])
+        a2, b2, c2 = bis(p2[:, 2], p2[:, 3])
+        det = a1 * b2 - a2 * b1
+        out_x.append((c1 * b2 - c2 * b1) / det)
+        out_y.append((a1 * c2 - a2 * c1) / det)
+    cat = lambda ps: Interval(np.concatenate([p.lo for p in ps]), np.concatenate([p.hi for p in ps]))
+    return cat(out_x), cat(out_y)
+
+
+def _subsets():
+    rng = np.random.default_rng(8)
+    for s in (4, 5, 9, 11):
+        for kind in range(4):
+            x = rng.normal(size=s) * 10.0 ** rng.integers(-4, 5)
+            y = rng.normal(size=s) * 10.0 ** rng.integers(-4, 5)
+            if kind == 1:
+                x[2], y[2] = x[0], y[0]          # a repeated point
+            elif kind == 2:
+                y = 3 * x - 1                    # collinear: unbounded centres
+            elif kind == 3:
+                x, y = x * 1e-310, y * 1e150     # subnormal and huge coordinates
+            yield (Interval(np.nextafter(x, -np.inf), np.nextafter(x, np.inf)),
+                   Interval(np.nextafter(y, -np.inf), np.nextafter(y, np.inf)))
+
+
+def _same(a, b):
+    return np.array_equal(a, b, equal_nan=True)
+
+
+def test_shared_pair_candidates_are_the_row_by_row_intervals():
+    from reference.verifier import circle_geometry as cg
+    for X, Y in _subsets():
+        tri, p2 = cg.mzc_candidate_ids(X.lo.size)
+        with np.errstate(all="ignore"):
+            want = _centres_row_by_row(X, Y, tri, p2)
+            got = cg.candidate_centres(X, Y, tri, p2)
+        for w, g in zip(want, got):
+            assert _same(w.lo, g.lo) and _same(w.hi, g.hi)
+        # a pair listed (j, i): the exact negation, still an enclosure of each centre
+        flip = p2[:, [1, 0, 3, 2]]
+        with np.errstate(all="ignore"):
+            w2 = _centres_row_by_row(X, Y, tri[:0], flip)
+            g2 = cg.candidate_centres(X, Y, tri[:0], flip)
+        for w, g in zip(w2, g2):
+            fin = np.isfinite(w.lo) & np.isfinite(w.hi)
+            assert np.all((g.lo[fin] <= w.hi[fin]) & (g.hi[fin] >= w.lo[fin]))
+
+
+def test_width_bounds_root_the_extremes_to_the_same_floats():
+    from reference.verifier import circle_geometry as cg
+    for X, Y in _subsets():
+        tri, p2 = cg.mzc_candidate_ids(X.lo.size)
+        with np.errstate(all="ignore"):
+            CX, CY = cg.candidate_centres(X, Y, tri, p2)
+            d = cg._dist2_intervals(CX, CY, X, Y).sqrt()  # per-point roots
+            lo, hi = cg.width_bounds(CX, CY, X, Y)
+            n_lo, n_hi = cg.nearest_bounds(CX, CY, X, Y)
+            w_lo = np.nextafter(d.lo.max(axis=1) - d.hi.min(axis=1), -np.inf)
+            w_hi = np.nextafter(d.hi.max(axis=1) - d.lo.min(axis=1), np.inf)
+        ok = ~cg._unbounded(CX, CY) & ~np.isnan(w_lo) & ~np.isnan(w_hi)
+        assert _same(lo[ok], w_lo[ok]) and _same(hi[ok], w_hi[ok])
+        assert _same(n_lo[ok], d.lo.min(axis=1)[ok]) and _same(n_hi[ok], d.hi.min(axis=1)[ok])

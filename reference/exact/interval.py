@@ -26,7 +26,8 @@ at most about two of them on each side (``w <= 2 ulp(y)`` for normal ``y``, sinc
 2**-52 < 2 ulp(y)``, a float; ``w = 2**-1074``, one step, for subnormal ``y``;
 ``tests/test_interval.py`` checks two steps at binade edges and on random floats).  It
 costs a few plain vector operations instead of ``nextafter``, several times slower per
-element.  (Like the former widening it assumes IEEE arithmetic with gradual underflow,
+element (small arrays, where the number of numpy calls is what costs, still take one
+``nextafter`` step).  (Like the former widening it assumes IEEE arithmetic with gradual underflow,
 numpy's default; a flush-to-zero mode set by some other library would break both.)
 
 **Range.**  A finite ``y`` whose widened value overflows gives ``+-inf``: an upper bound
@@ -34,12 +35,12 @@ numpy's default; a flush-to-zero mode set by some other library would break both
 operation overflowed (``z`` exceeds the largest float): the lower bound becomes the largest
 finite float, as ``nextafter(inf, -inf)`` did; ``y = -inf`` as an upper endpoint likewise
 becomes ``-max``; ``y = +inf`` as an upper endpoint stays ``+inf`` (``-inf`` as a lower one).
-The widening term is capped at ``max * 2**-52`` so that ``inf - w`` is never ``inf - inf``.
 ``y = nan`` gives ``-inf`` (lower) and ``+inf`` (upper).
 """
 
 from __future__ import annotations
 
+import math
 import sys
 
 import numpy as np
@@ -63,30 +64,44 @@ _ABS = 2.0 ** -1074
 _MAX = sys.float_info.max
 
 
-#: the cap of the relative part (``_MAX * _REL``, exact: a power-of-two scaling)
-_CAP = _MAX * _REL
+#: arrays up to this size are widened by one nextafter step (three numpy calls; the
+#: arithmetic widening takes five but is several times cheaper per element)
+_SMALL = 384
+
 
 
 def _widen(x, sign: float):
-    """``fl(x + sign * w)`` with ``w = min(max(fl(|x| 2**-52), 2**-1074), _CAP)``, then
-    the overflow and NaN rules of the module docstring (a new array; 0-d for a scalar).
-    Call it inside ``numpy.errstate(over="ignore", invalid="ignore")``: ``x + w`` may
-    overflow, which is the intended ``+-inf``."""
+    """``fl(x + sign * w)`` with ``w = max(fl(|x| 2**-52), 2**-1074)``, then the overflow
+    and NaN rules of the module docstring (a new array; 0-d for a scalar).  Call it inside
+    ``numpy.errstate(over="ignore", invalid="ignore")``: ``x + w`` may overflow, which is
+    the intended ``+-inf``.
+
+    For finite ``x`` the result is never NaN (``x`` and ``w`` are finite), and an overflow
+    is already the right infinity; a NaN result comes only from a NaN ``x`` or from ``x =
+    -sign * inf`` (``inf - inf``), so one reduction (the sum is NaN if any term is, and
+    sometimes when none is: then the fix below changes nothing) decides whether the rules
+    for those need applying.  Vector operations only: numpy's per-call cost dominates the
+    small arrays of the verifiers, so the common path is five calls.  Arrays of at most
+    :data:`_SMALL` elements take one :func:`numpy.nextafter` step instead (fewer calls,
+    which is what costs there; the same guarantee, the bound ``nextafter`` itself)."""
     x = np.asarray(x, dtype=np.float64)
+    if x.size <= _SMALL:
+        r = np.nextafter(x, sign * _POS)
+        return np.where(np.isnan(r), sign * _POS, r)
     w = np.abs(x)
     if w.ndim == 0:
         w = np.array(w)
     w *= _REL
     np.maximum(w, _ABS, out=w)
-    np.minimum(w, _CAP, out=w)  # max(NaN, .) and min(NaN, .) are NaN
     if sign > 0:
         np.add(x, w, out=w)
-        np.maximum(w, -_MAX, out=w)  # -inf (an overflow) -> minus the largest float
-        np.copyto(w, _POS, where=np.isnan(w))
     else:
         np.subtract(x, w, out=w)
-        np.minimum(w, _MAX, out=w)  # +inf (an overflow) -> the largest float
-        np.copyto(w, _NEG, where=np.isnan(w))
+    if math.isnan(w.sum()):
+        bad = np.isnan(w)
+        # x = -sign * inf (an overflow the other way): the largest finite float towards
+        # x's side, as nextafter(inf, -inf) gives; x = NaN: the infinity of the side
+        w[bad] = np.where(np.isnan(x[bad]), sign * _POS, -sign * _MAX)
     return w
 
 

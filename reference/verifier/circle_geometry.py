@@ -306,33 +306,85 @@ def _abs_hi(iv: Interval):
     return np.maximum(np.abs(iv.lo), np.abs(iv.hi))
 
 
+def _pair_rows(s: int, rows):
+    """Row ``k`` of ``rows`` (an ``(m, 2)`` array of ``i < j`` indices of ``s`` points)
+    as its position in the list of every pair ``(i, j)``, ``i < j``, in lexicographic
+    order (the order of :func:`itertools.combinations`)."""
+    i, j = rows[:, 0], rows[:, 1]
+    return i * (2 * s - i - 1) // 2 + (j - i - 1)
+
+
+def _pairs(X: Interval, Y: Interval):
+    """Per pair ``(i, j)``, ``i < j``, of the points: ``X_j - X_i``, ``Y_j - Y_i``, the
+    bisector's right-hand side ``(|s_j|^2 - |s_i|^2) / 2`` and ``|s_j - s_i|^2``, as
+    intervals.  Each interval operation on a pair's row gives the same floats wherever the
+    pair occurs, so the candidates gather these rows instead of recomputing them (a
+    4-subset's three pairings share six pairs)."""
+    s = X.lo.shape[0]
+    ij = np.array(list(combinations(range(s), 2)), dtype=np.intp).reshape(-1, 2)
+    i, j = ij[:, 0], ij[:, 1]
+    dx, dy = X[j] - X[i], Y[j] - Y[i]
+    sx, sy = X.square(), Y.square()
+    rhs = (sx[j] + sy[j] - sx[i] - sy[i]) * 0.5
+    return dx, dy, rhs, dx.square() + dy.square()
+
+
+def _candidate_parts(X: Interval, Y: Interval, tri, p2):
+    """The interval pieces of every candidate centre, shared by :func:`candidate_centres`
+    and :func:`candidate_distance_lower`: for the triples ``(a, b, c)``: ``a``, the
+    numerators ``(Cy |B|^2 - By |C|^2, Bx |C|^2 - Cx |B|^2)`` and ``D = 2 (Bx Cy - By Cx)``
+    (``B = b - a``, ``C = c - a``); for the 2-2 configurations the Cramer numerators and
+    determinant of the two bisectors.  Each interval is the one the formula gives
+    operation by operation (pairwise pieces are computed once per pair: the same floats
+    for pairs listed ``i < j``, as :func:`mzc_candidate_ids` lists them; a pair listed
+    ``(j, i)`` takes the exact negation of ``(i, j)``'s intervals, which enclose the
+    negated values)."""
+    s = X.lo.shape[0]
+    out = {}
+    if s < 2:
+        return out
+    dx, dy, rhs, d2 = _pairs(X, Y)
+    if len(tri):
+        ab = _pair_rows(s, tri[:, [0, 1]])
+        ac = _pair_rows(s, tri[:, [0, 2]])
+        bx, by, b2 = dx[ab], dy[ab], d2[ab]
+        cx, cy, c2 = dx[ac], dy[ac], d2[ac]
+        out["tri"] = (X[tri[:, 0]], Y[tri[:, 0]], cy * b2 - by * c2, bx * c2 - cx * b2,
+                      (bx * cy - by * cx) * 2.0)
+    if len(p2):
+        r1 = _pair_rows(s, np.sort(p2[:, [0, 1]], axis=1))
+        r2 = _pair_rows(s, np.sort(p2[:, [2, 3]], axis=1))
+        # a pair listed as (j, i) has both sides negated: -dx, -dy, -rhs (exact negations)
+        f1 = np.where(p2[:, 0] < p2[:, 1], 1.0, -1.0)
+        f2 = np.where(p2[:, 2] < p2[:, 3], 1.0, -1.0)
+        a1, b1, c1 = _signed(dx[r1], f1), _signed(dy[r1], f1), _signed(rhs[r1], f1)
+        a2, b2_, c2_ = _signed(dx[r2], f2), _signed(dy[r2], f2), _signed(rhs[r2], f2)
+        out["p2"] = (c1 * b2_ - c2_ * b1, a1 * c2_ - a2 * c1, a1 * b2_ - a2 * b1)
+    return out
+
+
+def _signed(iv: Interval, f):
+    """``iv`` where ``f`` is ``+1``, ``-iv`` (exact) where it is ``-1``."""
+    if np.all(f > 0):
+        return iv
+    pos = f > 0
+    return Interval(np.where(pos, iv.lo, -iv.hi), np.where(pos, iv.hi, -iv.lo))
+
+
 def candidate_distance_lower(X: Interval, Y: Interval, tri, p2):
     """Rigorous lower bounds on the distance of every candidate centre from the origin of
     the intervals ``X, Y``, also where the centre's interval is unbounded (a nearly
     collinear triple, nearly parallel bisectors): a centre ``a + N / d`` is at least
     ``max(|N_x|, |N_y|) / |d| - |a|`` away, with the numerator bounded away from 0 and the
-    denominator's magnitude bounded above."""
+    denominator's magnitude bounded above (the pieces of :func:`_candidate_parts`)."""
+    got = _candidate_parts(X, Y, tri, p2)
     parts = []
-    if len(tri):
-        ax, ay = X[tri[:, 0]], Y[tri[:, 0]]
-        bx, by = X[tri[:, 1]] - ax, Y[tri[:, 1]] - ay
-        cx, cy = X[tri[:, 2]] - ax, Y[tri[:, 2]] - ay
-        b2 = bx.square() + by.square()
-        c2 = cx.square() + cy.square()
-        d = (bx * cy - by * cx) * 2.0
-        nx = cy * b2 - by * c2
-        ny = bx * c2 - cx * b2
-        a_hi = _abs_hi(ax) + _abs_hi(ay)
-        parts.append((nx, ny, d, a_hi))
-    if len(p2):
-        def bis(i, j):
-            nx, ny = X[j] - X[i], Y[j] - Y[i]
-            rhs = (X[j].square() + Y[j].square() - X[i].square() - Y[i].square()) * 0.5
-            return nx, ny, rhs
-        a1, b1, c1 = bis(p2[:, 0], p2[:, 1])
-        a2, b2_, c2_ = bis(p2[:, 2], p2[:, 3])
-        det = a1 * b2_ - a2 * b1
-        parts.append((c1 * b2_ - c2_ * b1, a1 * c2_ - a2 * c1, det, np.zeros(len(p2))))
+    if "tri" in got:
+        ax, ay, nx, ny, d = got["tri"]
+        parts.append((nx, ny, d, _abs_hi(ax) + _abs_hi(ay)))
+    if "p2" in got:
+        nx, ny, det = got["p2"]
+        parts.append((nx, ny, det, np.zeros(len(p2))))
     out = []
     for nx, ny, d, a_hi in parts:
         num = np.maximum(_abs_lo(nx), _abs_lo(ny))
@@ -371,37 +423,39 @@ def candidate_centres(X: Interval, Y: Interval, tri, p2):
     ``a + ((Cy |B|^2 - By |C|^2) / D, (Bx |C|^2 - Cx |B|^2) / D)``.
     Bisector of (a, b): ``(b - a) . x = (|b|^2 - |a|^2) / 2``; two of them meet by Cramer's rule.
     Degenerate configurations (collinear triples, parallel bisectors) give infinite intervals.
+    The pieces come from :func:`_candidate_parts` (each pair's bisector once).
     """
+    got = _candidate_parts(X, Y, tri, p2)
     parts_x, parts_y = [], []
-    if len(tri):
-        ax, ay = X[tri[:, 0]], Y[tri[:, 0]]
-        bx, by = X[tri[:, 1]] - ax, Y[tri[:, 1]] - ay
-        cx, cy = X[tri[:, 2]] - ax, Y[tri[:, 2]] - ay
-        b2 = bx.square() + by.square()
-        c2 = cx.square() + cy.square()
-        d = (bx * cy - by * cx) * 2.0
-        parts_x.append(ax + (cy * b2 - by * c2) / d)
-        parts_y.append(ay + (bx * c2 - cx * b2) / d)
-    if len(p2):
-        def bis(i, j):
-            nx, ny = X[j] - X[i], Y[j] - Y[i]
-            rhs = (X[j].square() + Y[j].square() - X[i].square() - Y[i].square()) * 0.5
-            return nx, ny, rhs
-        a1, b1, c1 = bis(p2[:, 0], p2[:, 1])
-        a2, b2_, c2_ = bis(p2[:, 2], p2[:, 3])
-        det = a1 * b2_ - a2 * b1
-        parts_x.append((c1 * b2_ - c2_ * b1) / det)
-        parts_y.append((a1 * c2_ - a2 * c1) / det)
+    if "tri" in got:
+        ax, ay, nx, ny, d = got["tri"]
+        parts_x.append(ax + nx / d)
+        parts_y.append(ay + ny / d)
+    if "p2" in got:
+        nx, ny, det = got["p2"]
+        parts_x.append(nx / det)
+        parts_y.append(ny / det)
     if not parts_x:
         return Interval(np.empty(0)), Interval(np.empty(0))
     return (Interval(np.concatenate([p.lo for p in parts_x]), np.concatenate([p.hi for p in parts_x])),
             Interval(np.concatenate([p.lo for p in parts_y]), np.concatenate([p.hi for p in parts_y])))
 
 
-def _dist_intervals(CX: Interval, CY: Interval, X: Interval, Y: Interval):
+def _dist2_intervals(CX: Interval, CY: Interval, X: Interval, Y: Interval):
+    """Intervals of the squared distances ``|c - s_j|^2``, candidates by points."""
     dx = Interval(CX.lo[:, None], CX.hi[:, None]) - Interval(X.lo[None, :], X.hi[None, :])
     dy = Interval(CY.lo[:, None], CY.hi[:, None]) - Interval(Y.lo[None, :], Y.hi[None, :])
-    return (dx.square() + dy.square()).sqrt()
+    return dx.square() + dy.square()
+
+
+def _root_extremes(d2: Interval, largest: bool) -> Interval:
+    """Bounds of ``max_j`` (``largest``) or ``min_j`` of the distances whose squares are
+    the rows of ``d2``: the extreme of the squared bounds first, then one outward root each
+    (``sqrt`` is increasing, so the largest distance lies in ``[sqrt(max lo), sqrt(max
+    hi)]``, the least in ``[sqrt(min lo), sqrt(min hi)]``).  Every step of the outward root
+    is monotone, so these are the same floats as the extremes of the per-point roots."""
+    red = np.max if largest else np.min
+    return Interval(red(d2.lo, axis=1), red(d2.hi, axis=1)).sqrt()
 
 
 def _unbounded(CX: Interval, CY: Interval):
@@ -420,9 +474,9 @@ def width_bounds(CX: Interval, CY: Interval, X: Interval, Y: Interval, chunk: in
     hi = np.empty(m)
     for a in range(0, m, chunk):
         sl = slice(a, a + chunk)
-        d = _dist_intervals(CX[sl], CY[sl], X, Y)
-        far_lo, far_hi = d.lo.max(axis=1), d.hi.max(axis=1)
-        near_lo, near_hi = d.lo.min(axis=1), d.hi.min(axis=1)
+        d2 = _dist2_intervals(CX[sl], CY[sl], X, Y)
+        far, near = _root_extremes(d2, True), _root_extremes(d2, False)
+        far_lo, far_hi, near_lo, near_hi = far.lo, far.hi, near.lo, near.hi
         with np.errstate(invalid="ignore"):
             w_lo = np.nextafter(far_lo - near_hi, -np.inf)
             w_hi = np.nextafter(far_hi - near_lo, np.inf)
@@ -440,8 +494,8 @@ def nearest_bounds(CX: Interval, CY: Interval, X: Interval, Y: Interval, chunk: 
     hi = np.empty(m)
     for a in range(0, m, chunk):
         sl = slice(a, a + chunk)
-        d = _dist_intervals(CX[sl], CY[sl], X, Y)
-        n_lo, n_hi = d.lo.min(axis=1), d.hi.min(axis=1)
+        near = _root_extremes(_dist2_intervals(CX[sl], CY[sl], X, Y), False)
+        n_lo, n_hi = near.lo.copy(), near.hi.copy()
         bad = _unbounded(CX[sl], CY[sl])
         n_lo[bad] = 0.0
         n_hi[bad] = np.inf
