@@ -510,6 +510,18 @@ def _caption(report, name) -> str:
               "proved).")
 
 
+def _bar_label(v: float) -> str:
+    """A colour bar's end, to 3 significant digits (the map is a float64 picture; the
+    values are in the tables).
+
+    Examples
+    --------
+    >>> _bar_label(0.0004946958501514), _bar_label(-0.0)
+    ('0.000495', '0')
+    """
+    return f"{v + 0.0:.3g}"
+
+
 def _svg(report, data, W=180.0, H=62.0) -> str:
     name, dev, x, y, ylabel = data
     lo, hi = float(dev.min()), float(dev.max())
@@ -553,7 +565,7 @@ def _svg(report, data, W=180.0, H=62.0) -> str:
     unit = _e(UNIT_SYMBOLS[report.form_units])
     for v, yy in ((hi, T), (lo, T + ph)):
         out.append(f'<text x="{bx + 5:.2f}" y="{yy + 0.9:.2f}" font-size="2.6">'
-                   f'{_e(report.fmt_form(v))}</text>')
+                   f'{_e(_bar_label(v))}</text>')
     out.append(f'<text x="{bx:.2f}" y="{T + ph + 4:.2f}" font-size="2.6">{unit}</text>')
     out.append("</svg>")
     return "\n".join(out)
@@ -727,7 +739,7 @@ def _draw(fig, report, data, top: float) -> float:
               cmap=ListedColormap([colour(t) for t in grid]))
     bx.set_xticks([])
     bx.yaxis.tick_right()
-    bx.set_yticks([0, 1], [report.fmt_form(lo), report.fmt_form(hi)])
+    bx.set_yticks([0, 1], [_bar_label(lo), _bar_label(hi)])
     bx.tick_params(labelsize=5)
     bx.set_title(UNIT_SYMBOLS[report.form_units], fontsize=5.5)
     cap = "\n".join(textwrap.wrap(_caption(report, name), 160))
