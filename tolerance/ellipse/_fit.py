@@ -299,7 +299,10 @@ def fit_ellipse(points, method: str = "geometric", *, start=None, rng=None,
     eq. 4-5), ``direct`` (Fitzgibbon et al. 1999, in the numerically stable form of Halir &
     Flusser 1998; always an ellipse), ``taubin`` (Taubin 1991, OpenCV's AMS), ``hyper``
     (HyperLS, Kanatani & Rangarajan 2011) and ``geometric`` (minimum sum of squared
-    orthogonal distances, Levenberg-Marquardt from the direct fit, exact distances).
+    orthogonal distances, Levenberg-Marquardt from the better of the direct and HyperLS
+    fits, exact distances; geodesic acceleration after 12 iterations, and on short arcs a
+    final refinement with residuals and gradient computed beyond float64, so that the
+    result is the LS ellipse of the given points to the rounding of its parameters).
     A fit that is a hyperbola or parabola is reported as such (``conic_type``) with
     ``semi_axes``, ``angle`` and ``rms_orthogonal`` set to ``None``.
 
@@ -312,7 +315,7 @@ def fit_ellipse(points, method: str = "geometric", *, start=None, rng=None,
     rng : numpy Generator or int, optional
         Passed to stochastic methods (the seed fitters).
     max_iter : int
-        Iteration cap of ``geometric``.
+        Iteration cap of ``geometric`` (the generated 30-degree arcs need 12 to 28).
 
     Returns
     -------

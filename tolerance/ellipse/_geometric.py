@@ -21,6 +21,17 @@ first-order test passing, stops shrinking (it is then rounding noise of the grad
 (the gradient within 64 times its own float64 rounding bound), never a cost-decrease or
 step-size heuristic; otherwise ``converged`` is false and the message says why.
 
+Short arcs: from iteration ``ACCELERATE_AFTER`` on, each LM step gets Transtrum & Sethna's
+geodesic acceleration (:func:`_acceleration`), which follows the curved valley of the
+cost along "larger ellipse" (a 30-degree arc: 28 iterations instead of 174).  When the
+float64 fixed point is ill-conditioned (:func:`_floor` above ``REFINE_FLOOR``: arcs below
+about 60 degrees), a few Gauss-Newton steps follow with the residuals, the Jacobian rows
+and ``J^T d`` computed beyond float64 (:func:`_geom_normal_eqs_compensated`,
+:func:`_refine`): the fit is then the LS ellipse of the float64 points to the rounding of
+its own parameters (30-degree arcs: within 2e-16 of a 40-digit Gauss-Newton; float64
+alone: 3e-12).  ``converged`` is then the same first-order test on the compensated
+gradient.
+
 Works on scaled data (a :class:`._common._Scaled` or an (n, 2) array of scaled points) and
 returns ``(conic in the scaled frame, nit, msg, converged, parameters)``.
 """
@@ -396,7 +407,8 @@ def _fit_geometric(q, *, start=None, max_iter=100):
     direct fit is biased towards small ellipses: on a 30-degree arc its cost is twice the
     minimum, HyperLS's 1 % above it).  Large inputs (n > 50 000) are first iterated on an
     evenly strided subset of about 20 000 points (a warm start only; the two starts are
-    also compared there); the answer is the LM optimum on all points."""
+    also compared there); the answer is the LM optimum on all points, refined with
+    compensated residuals when ill-conditioned (:func:`_refined`)."""
     p = None
     data = sub = _Scaled.of(q)
     if data.n > 50_000:
