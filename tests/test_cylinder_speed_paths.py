@@ -205,3 +205,41 @@ def test_cli_bar_draws_cells_and_gap_on_a_terminal_only(capsys):
     assert "MZ cells" in err and "MC cells" in err and "gap" in err
     with _cells_progress("MZ", 60) as cb:  # stderr is not a terminal here: no bar
         assert cb is None
+
+
+def test_zone_2d_matches_an_exact_brute_force():
+    """The solver's float 2-D zone (squared distances, one root a candidate) against every
+    candidate's width in rationals (50-digit roots): the same least width to 1e-14 of the
+    radius on ring-like subsets, as the cells' estimates need."""
+    from decimal import Decimal, localcontext
+    from itertools import combinations
+    from reference.solvers.cylinder._common import _zone_2d
+    from reference.verifier.circle_geometry import exact_candidate_centre
+
+    def root(q):
+        with localcontext() as ctx:
+            ctx.prec = 50
+            return Decimal(q.numerator) / Decimal(q.denominator)
+
+    rng = np.random.default_rng(4)
+    for rel in (1e-3, 1e-6):
+        for _ in range(4):
+            s = int(rng.integers(5, 8))
+            th = rng.uniform(0, 2 * np.pi, s)
+            r = 10 * (1 + rel * rng.uniform(size=s))
+            Q = np.column_stack([r * np.cos(th) + 0.01, r * np.sin(th) - 0.003])
+            pts = [(Fraction(a), Fraction(b)) for a, b in Q]
+            best = None
+            ids = [c for c in combinations(range(s), 3)] + [
+                (a, b, c, d) for a, b, c, d in combinations(range(s), 4)] + [
+                (a, c, b, d) for a, b, c, d in combinations(range(s), 4)] + [
+                (a, d, b, c) for a, b, c, d in combinations(range(s), 4)]
+            for cand in ids:
+                C = exact_candidate_centre(pts, list(cand))
+                if C is None:
+                    continue
+                d = [root((p[0] - C[0]) ** 2 + (p[1] - C[1]) ** 2).sqrt() for p in pts]
+                w = float(max(d) - min(d))
+                best = w if best is None else min(best, w)
+            (w, _), = _zone_2d(Q)[0]
+            assert abs(w - best) <= 1e-14 * 10

@@ -318,7 +318,6 @@ def _estimate(v, sub, u, o, sin_d, method, value=None):
     """Float estimate of a cell's bound (which cells to split; the proof is the
     verifier's): the subset's 2-D MZC (or largest pair/triple circle) minus the
     displacement term (``value``: that 2-D value, if already known)."""
-    from reference.solvers.circle.mzc import _mzc_on_subset
     u, e1, e2 = frame(u)
     c = v[sub] - o
     x, y, z = c @ e1, c @ e2, c @ u
@@ -330,7 +329,7 @@ def _estimate(v, sub, u, o, sin_d, method, value=None):
         Q = np.unique(Q, axis=0)
         if len(Q) < 4:
             return -math.inf
-        ranked, strip = _mzc_on_subset(Q, top=1)
+        ranked, strip = _zone_2d(Q)
         w = min([strip[0]] + [r[0] for r in ranked])
         return w - 2 * eps
     ii, jj = np.triu_indices(len(Q), 1)
@@ -376,10 +375,70 @@ def _cell_subset(v, pool, glob, u, method, k):
     return sorted(set(int(i) for i in pick) | set(glob))
 
 
+def _zone_2d(Q):
+    """The float 2-D minimum zone of the few points ``Q``, as
+    :func:`reference.solvers.circle.mzc._mzc_on_subset` with ``top=1`` returns it:
+    ``([(width, ids)], (strip width, pair))`` (``[]`` when no candidate is finite).
+
+    Every circumcentre and 2-2 bisector crossing (two bisectors by Cramer's rule, relative
+    to one of the points), each evaluated from the squared distances only: ``max d - min d = (max d^2 - min d^2)
+    / (max d + min d)``, one root per candidate instead of one per candidate and point.
+    The centred cell projections keep the centres near the points, where this loses no
+    accuracy that matters to a float estimate (the verifier recomputes every bound).
+
+    Examples
+    --------
+    >>> t = np.arange(8) * np.pi / 4
+    >>> r = 1 + 0.01 * (np.arange(8) % 2)
+    >>> (w, ids), = _zone_2d(np.column_stack([r * np.cos(t), r * np.sin(t)]))[0]
+    >>> round(w, 12)
+    0.01
+    """
+    from reference.verifier.circle_geometry import mzc_candidate_ids
+    tri, p2 = mzc_candidate_ids(len(Q))
+    x, y = Q[:, 0], Q[:, 1]
+    # every candidate is the crossing of two bisectors, (i, j) and (k, l), solved relative
+    # to point i: a triple (a, b, c) is (a, b) and (a, c)
+    rows = np.concatenate([tri[:, [0, 1, 0, 2]], p2]) if len(tri) else np.asarray(p2)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        cxs = cys = None
+        if len(rows):
+            P = Q[rows]                                  # (m, 4, 2)
+            rel = P[:, 1:] - P[:, :1]                    # j, k, l relative to i
+            n1, n2 = rel[:, 0], rel[:, 2] - rel[:, 1]    # the two bisectors' normals
+            h1 = 0.5 * (n1 * n1).sum(axis=1)
+            h2 = 0.5 * ((rel[:, 2] ** 2).sum(axis=1) - (rel[:, 1] ** 2).sum(axis=1))
+            det = n1[:, 0] * n2[:, 1] - n2[:, 0] * n1[:, 1]
+            cxs = P[:, 0, 0] + (h1 * n2[:, 1] - h2 * n1[:, 1]) / det
+            cys = P[:, 0, 1] + (n1[:, 0] * h2 - n2[:, 0] * h1) / det
+        ranked = []
+        if cxs is not None:
+            CX, CY = cxs, cys
+            dx, dy = x[None, :] - CX[:, None], y[None, :] - CY[:, None]
+            d2 = dx * dx + dy * dy
+            hi, lo = d2.max(axis=1), d2.min(axis=1)
+            w = (hi - lo) / (np.sqrt(hi) + np.sqrt(lo))
+            w[~np.isfinite(w)] = np.inf
+            k = int(np.argmin(w))
+            if math.isfinite(w[k]):
+                ids = tri[k] if k < len(tri) else p2[k - len(tri)]
+                ranked = [(float(w[k]), tuple(int(t) for t in ids))]
+        # the strip at infinity: the thinnest strip has a side through two points, so the
+        # least over pairs of the spread of the points along the pair's normal
+        ii, jj = np.triu_indices(len(Q), 1)
+        edge = Q[jj] - Q[ii]
+        normal = np.column_stack([-edge[:, 1], edge[:, 0]]) / np.hypot(edge[:, 0], edge[:, 1])[:, None]
+        sw = np.ptp(normal @ (Q - Q.mean(axis=0)).T, axis=1)
+    sw[~np.isfinite(sw)] = np.inf
+    j = int(np.argmin(sw)) if sw.size else -1
+    strip = (float(sw[j]), (int(ii[j]), int(jj[j]))) if j >= 0 else (math.inf, None)
+    return ranked, strip
+
+
 def _centre_of(Q, ids):
     """Float centre of a candidate configuration of the 2-D points ``Q``: the circumcentre
     of 3 ids, or the crossing of the bisectors of ``(0, 1)`` and ``(2, 3)`` for 4 (as
-    :func:`reference.solvers.circle.mzc._mzc_on_subset` ranks them)."""
+    :func:`_zone_2d` ranks them)."""
     P = Q[list(ids)]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         if len(ids) == 3:
@@ -423,14 +482,16 @@ EXCHANGE_CAP = 10
 
 
 def _exchange_subset(v, pool, u, method, start, cap: int | None = None, rounds: int = 8,
-                     with_value: bool = False):
+                     with_value: bool = False, enough: float = math.inf):
     """A small subset of ``pool`` whose projection along ``u`` has (in floats) nearly the
     2-D minimum zone (MZ) or smallest circle (MC) of the whole projected pool: from
     ``start`` (indices of data points), add the pool's farthest (and, MZ, nearest) point
     about the subset's own zone while it lies outside, up to ``cap`` points.  A cell's
     bound grows with its subset's 2-D value, and the verifier's cost with the subset's
     size, so the essential points are what a cell needs.  ``with_value``: also return
-    the subset's float 2-D value when the exchange computed it last (else ``None``)."""
+    the subset's float 2-D value when the exchange computed it last (else ``None``).
+    ``enough``: stop as soon as the subset's 2-D value reaches it (a cell far from the
+    optimum needs a bound, not the pool's zone: fewer points verify faster)."""
     cap = EXCHANGE_CAP if cap is None else cap
     u, e1, e2 = frame(u)
     c = v[pool] - v[pool].mean(axis=0)
@@ -448,17 +509,19 @@ def _exchange_subset(v, pool, u, method, start, cap: int | None = None, rounds: 
             centre, R = _mec_float(Q[S])
             r = np.hypot(*(Q - centre).T)
             i = int(np.argmax(r))
-            if not r[i] > R + tol:
+            if not r[i] > R + tol or R >= enough:
                 value = R
                 break
             S.append(i)
             continue
-        from reference.solvers.circle.mzc import _mzc_on_subset
         Qs = np.unique(Q[S], axis=0)
         if len(Qs) < 4:
             break
-        ranked, strip = _mzc_on_subset(Q[S], top=1)
+        ranked, strip = _zone_2d(Q[S])
         if not ranked or strip[0] <= ranked[0][0]:
+            break
+        if ranked[0][0] >= enough:
+            value = ranked[0][0]
             break
         centre = _centre_of(Q[S], ranked[0][1])
         if not np.all(np.isfinite(centre)):
@@ -511,6 +574,9 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
     lp_sub = sorted(set(int(t) for t in near))
     hb = 1e-4 * ps.extent()
     r_max = float(d.max())
+    ext = ps.extent()
+    # every subset is drawn from the pool: |p - C| over it bounds |z| and |w| of _estimate
+    rho_pool = float(np.sqrt(((v[pool] - of) ** 2).sum(axis=1)).max())
 
     def evaluate(f, k, i, j):
         X, Y, u, sin_d = _cell_geometry(f, k, i, j, star)
@@ -519,7 +585,13 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
         # the exchange's small subset first (the verifier's cost grows as its size^4); the
         # extremes about the Kasa centre with the claim's contacts if it stopped short
         first = _cell_subset(v, pool, [], u, method, 3 if method == "MZ" else 2)
-        sub, value = _exchange_subset(v, pool, u, method, first, with_value=True)
+        # a 2-D value this far above the target closes the cell whatever the rest of the
+        # pool: the displacement over the pool (an upper bound of the subset's) and a
+        # margin of 1e-9 D for the float estimate against the verifier's rigorous bound
+        enough = target + (2 if method == "MZ" else 1) * (
+            rho_pool * (sin_d + sin_d * sin_d)) + 1e-9 * ext
+        sub, value = _exchange_subset(v, pool, u, method, first, with_value=True,
+                                      enough=enough)
         lb, cell = _estimate(v, sub, u, of, sin_d, method, value), [f, k, i, j, X, Y, sub]
         if lb >= target:
             return lb, cell
