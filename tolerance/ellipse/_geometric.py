@@ -360,6 +360,8 @@ def _refine(data, p, max_steps=REFINE_STEPS):
     R``, the angle ``4 u``) or stops shrinking, at most ``max_steps``.  Returns ``(p, cost,
     JTJ, g, steps)`` with the normal equations (compensated) at the returned ``p``."""
     cost, JTJ, g = _geom_normal_eqs_compensated(data, p)
+    if not (math.isfinite(cost) and np.all(np.isfinite(g))):   # keep the float64 answer
+        return (p, *_geom_normal_eqs(data, p), 0)
     prev, steps = math.inf, 0
     for _ in range(max_steps):
         D = np.sqrt(np.maximum(np.diag(JTJ), 0.0))
@@ -374,7 +376,7 @@ def _refine(data, p, max_steps=REFINE_STEPS):
         if not np.all(np.isfinite(pn)) or pn[2] <= 0 or pn[3] <= 0:
             break
         cn, JTJn, gn = _geom_normal_eqs_compensated(data, pn)
-        if cn > cost * (1 + 64 * _U):
+        if not (cn <= cost * (1 + 64 * _U) and np.all(np.isfinite(gn))):
             break
         p, cost, JTJ, g, prev, steps = pn, cn, JTJn, gn, size, steps + 1
     return p, cost, JTJ, g, steps

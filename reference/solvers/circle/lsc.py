@@ -53,7 +53,7 @@ def _compensated_step(v, cx, cy, r0):
     sr, sux, suy, sxr, syr, uxx, uxy, uyy = acc
     rbar = sr / n
     step, jtj = _vp_step(n, (sux, suy, uxx, uxy, uyy), sxr - rbar * sux, syr - rbar * suy)
-    if step is None:
+    if step is None or not math.isfinite(rbar):
         return None
     return step / sig, r0 + rbar / sig, jtj
 
