@@ -60,7 +60,7 @@ def _unrounded(case):
 
 
 def test_geometric_fit_agrees_with_the_construction_and_every_published_digit(cases):
-    worst = plain = 0.0
+    worst = 0.0
     for fam, cs in cases.items():
         for case in cs:
             xy = _unrounded(case)

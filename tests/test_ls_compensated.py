@@ -92,3 +92,54 @@ def test_full_circles_skip_the_refinement(monkeypatch):
     monkeypatch.setattr(lsc, "_refine", boom)
     for span in (360, 180, 90):
         reference.least_squares_circle(_arc(200, span, 3.0, 5))
+
+
+def _ellipse_arc(n, span_deg, seed, noise=1e-4):
+    from tolerance.ellipse import ellipse_points
+    rng = np.random.default_rng(seed)
+    t = rng.uniform(0, math.radians(span_deg), n) + rng.uniform(0, 2 * math.pi)
+    return ellipse_points((7.0, -3.0), (2.0, 1.1), 0.4, t) + rng.normal(0, noise, (n, 2))
+
+
+def _mp_gradient(data, p):
+    """``J^T d`` in 45 digits at the float parameters ``p`` (the rotation entries the
+    float64 ``cos``/``sin`` of the angle, as the fit uses them), the feet by Newton on the
+    foot equation from the float foot, the exact scaled points ``x + xl``."""
+    from conformance._ellipse import _foot_parameter
+    xl, yl = data.lo()
+    with mp.workdps(45):
+        h, k, a, b = (mp.mpf(float(v)) for v in p[:4])
+        c, s = mp.mpf(math.cos(p[4])), mp.mpf(math.sin(p[4]))
+        g = [mp.mpf(0)] * 5
+        for x0, x1, y0, y1 in zip(data.x, xl, data.y, yl):
+            dx = mp.mpf(float(x0)) + mp.mpf(float(x1)) - h
+            dy = mp.mpf(float(y0)) + mp.mpf(float(y1)) - k
+            u, w = c * dx + s * dy, c * dy - s * dx
+            t = _foot_parameter(mp, a, b, u, w, mp.atan2(w / b, u / a), mp.mpf(10) ** -43)
+            ct, st = mp.cos(t), mp.sin(t)
+            N = mp.sqrt((b * ct) ** 2 + (a * st) ** 2)
+            n0, n1 = b * ct / N, a * st / N
+            d = n0 * (u - a * ct) + n1 * (w - b * st)
+            row = (-(c * n0 - s * n1), -(s * n0 + c * n1), -n0 * ct, -n1 * st,
+                   n0 * b * st - n1 * a * ct)
+            g = [gj + rj * d for gj, rj in zip(g, row)]
+        return np.array([float(v) for v in g])
+
+
+def test_compensated_ellipse_gradient_against_forty_five_digits():
+    """At the fitted parameters of a 30-degree arc 20 sizes from the origin, the gradient
+    ``J^T d`` of the compensated pass agrees with a 45-digit one to 1e-3 of the float64
+    pass's error, componentwise (measured: 2e-8 to 1.5e-4 of it; absolute 1e-21 to 1e-19)."""
+    from tolerance.ellipse import fit_ellipse
+    from tolerance.ellipse._common import _Scaled
+    from tolerance.ellipse._geometric import _geom_normal_eqs, _geom_normal_eqs_compensated
+    P = _ellipse_arc(40, 30, 4) + [40.0, 25.0]
+    d = _Scaled.from_points(P)
+    f = fit_ellipse(P, "geometric")
+    assert f.success and "compensated" in f.message, f.message
+    p = np.array([(f.center[0] - d.m[0]) / d.s, (f.center[1] - d.m[1]) / d.s,
+                  f.semi_axes[0] / d.s, f.semi_axes[1] / d.s, f.angle])
+    ref = _mp_gradient(d, p)
+    plain = np.abs(_geom_normal_eqs(d, p)[2] - ref)
+    comp = np.abs(_geom_normal_eqs_compensated(d, p)[2] - ref)
+    assert np.all(comp <= 1e-3 * plain), (comp, plain)

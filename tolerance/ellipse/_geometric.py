@@ -176,6 +176,11 @@ def _geom_normal_eqs_compensated(data, p):
     return cost, JTJ, g
 
 
+def _neg(x):
+    """``-(h + l)`` of a two-float ``(h, l)``."""
+    return -x[0], -x[1]
+
+
 def _jacobian_compensated(c, s, a, b, U, W, cu, sw, half):
     """The Jacobian rows of :func:`_jacobian` as two-float sums ``(J, Jl)``, from a foot
     made accurate first: ``(C, S) = (cu, sw)(1 - half)`` exactly on the unit circle, then
@@ -189,11 +194,12 @@ def _jacobian_compensated(c, s, a, b, U, W, cu, sw, half):
     from reference.solvers._compensated import dd_add, dd_div, dd_mul, dd_sqrt, two_prod
     Ch, Cl = cu, -cu * half
     Sh, Sl = sw, -sw * half
-    e2 = dd_add(*two_prod(b, b), *(-x for x in two_prod(a, a)))    # b^2 - a^2
+    neg = _neg
+    e2 = dd_add(*two_prod(b, b), *neg(two_prod(a, a)))    # b^2 - a^2
     aU = dd_mul(a, 0.0, *U)
     bW = dd_mul(b, 0.0, *W)
     gt = dd_add(*dd_mul(*e2, *dd_mul(Sh, Sl, Ch, Cl)), *dd_mul(*aU, Sh, Sl))
-    gt = dd_add(*gt, *(-x for x in dd_mul(*bW, Ch, Cl)))
+    gt = dd_add(*gt, *neg(dd_mul(*bW, Ch, Cl)))
     dg = e2[0] * (Ch * Ch - Sh * Sh) + aU[0] * Ch + bW[0] * Sh
     dt = -(gt[0] + gt[1]) / dg
     C = (Ch, Cl - Sh * dt)
@@ -202,9 +208,9 @@ def _jacobian_compensated(c, s, a, b, U, W, cu, sw, half):
     N = dd_sqrt(*dd_add(*dd_mul(*bC, *bC), *dd_mul(*aS, *aS)))
     n0, n1 = dd_div(*bC, *N), dd_div(*aS, *N)
     cn0, sn0, cn1, sn1 = (dd_mul(r, 0.0, *q) for r, q in ((c, n0), (s, n0), (c, n1), (s, n1)))
-    rows = [dd_add(*(-x for x in cn0), *sn1), dd_add(*(-x for x in sn0), *(-x for x in cn1)),
-            dd_mul(*(-x for x in n0), *C), dd_mul(*(-x for x in n1), *S),
-            dd_add(*dd_mul(*n0, *dd_mul(b, 0.0, *S)), *(-x for x in dd_mul(*n1, *dd_mul(a, 0.0, *C))))]
+    rows = [dd_add(*neg(cn0), *sn1), dd_add(*neg(sn0), *neg(cn1)),
+            dd_mul(*neg(n0), *C), dd_mul(*neg(n1), *S),
+            dd_add(*dd_mul(*n0, *dd_mul(b, 0.0, *S)), *neg(dd_mul(*n1, *dd_mul(a, 0.0, *C))))]
     return np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
 
 
