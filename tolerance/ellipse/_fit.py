@@ -389,7 +389,7 @@ def fit_ellipse(points, method: str = "geometric", *, start=None, rng=None,
         angle = gq.angle
     else:
         msg = (msg + "; " if msg else "") + f"the fitted conic is a {gq.conic_type.value}"
-    data._q = None                        # keep only the scaled coordinates
+    data._q = data._points = data._lo = None   # keep only the scaled coordinates
     res = EllipseFit(method=method, criterion=entry.criterion, conic_type=gq.conic_type,
                      conic=conic, center=center, semi_axes=semi_axes, angle=angle,
                      n_points=ps.n, nit=int(nit), success=bool(success),
