@@ -263,14 +263,19 @@ def test_every_tilt_piece_is_below_the_minimised_width_over_its_cones(optimum_ce
         assert float(pb) <= least * (1 + 1e-9), (float(pb), least, float(t_lo), float(t_hi))
 
 
+def _as_text(rc):
+    """A read cone cell back as certificate values: the cell without its pieces, and the
+    pieces as mappings."""
+    cell = list(rc[:4]) + [float(rc[4]), float(rc[5]), rc[6], [float(b) for b in rc[7]]]
+    return cell, [{"center": [float(x) for x in p[1]], "h": float(p[2]),
+                   "duals": [[[float(x) for x in y], [float(x) for x in z]]
+                             for y, z in p[3]]} for p in rc[8]]
+
+
 def test_hostile_tilt_piece_values_weaken_or_are_refused(optimum_cell):
     P, ps, C, Cf, sub, lb, rc, _ = optimum_cell
-    cell = [rc[0], rc[1], rc[2], rc[3], float(rc[4]), float(rc[5]), rc[6],
-            [float(b) for b in rc[7]]]
+    cell, honest = _as_text(rc)
     s = len(rc[6])
-    honest = [{"center": [float(x) for x in p[1]], "h": float(p[2]),
-               "duals": [[[float(x) for x in y], [float(x) for x in z]] for y, z in p[3]]}
-              for p in rc[8]]
 
     def bound(pieces, breaks=None):
         c = cell + [pieces]
@@ -310,9 +315,77 @@ def test_hostile_tilt_piece_values_weaken_or_are_refused(optimum_cell):
                           "when warnings are errors (this suite's filterwarnings)")
 def test_breaks_at_the_float_limit_are_a_weak_bound_not_a_warning(optimum_cell):
     P, ps, C, Cf, sub, lb, rc, _ = optimum_cell
-    cell = [rc[0], rc[1], rc[2], rc[3], float(rc[4]), float(rc[5]), rc[6], [-MAX, 0.0, MAX]]
-    p = rc[8][0]
-    piece = {"center": [float(x) for x in p[1]], "h": float(p[2]),
-             "duals": [[[float(x) for x in y], [float(x) for x in z]] for y, z in p[3]]}
-    got = vc.cone_cell_lower(ps, vc.read_cone_cell(cell + [[piece, piece]], ps.n), C, 0.99e-3)
+    cell, honest = _as_text(rc)
+    cell[7] = [-MAX, 0.0, MAX]
+    got = vc.cone_cell_lower(ps, vc.read_cone_cell(cell + [honest[:2]], ps.n), C, 0.99e-3)
     assert got <= lb
+
+
+def test_deep_tilt_cells_at_the_constructed_optimum_stay_below_it():
+    # the constructed zone (axis z, 30 degrees, width 1e-3) is an achieved cone whose
+    # direction is the corner of these cells, so no cell bound may exceed its width, whatever
+    # the target; level 18 is within 2.2e-4 of it (sharp enough to see a 0.03 % error)
+    P = two_cones(w=1e-3, seed=1)
+    W = widths(P, np.array([0.0, 0.0, 1.0]), np.zeros(3), math.radians(30))
+    lbs = [_cell_data(P, *key, target)[4] for key, target in
+           (((2, 18, 131071, 131072), 1.5 * W), ((2, 12, 2048, 2047), 10 * W))]
+    assert max(lbs) <= W
+    assert lbs[0] > 0.999 * W
+
+
+# ------------------------------------------------------------------ MI LP cells
+
+def _mutated_mi_part(part, rng, s):
+    """One forgery of an MI LP part: region multipliers, weights, centre, box, smax, the
+    stated tilt (any values; the reader rounds them to floats)."""
+    p = {k: (list(v) if isinstance(v, list) else v) for k, v in part.items()}
+    how = int(rng.integers(6))
+    if how == 0:
+        p["region"] = [(rng.exponential(1, 16) * (rng.random(16) < 0.3)
+                        * 10 ** rng.uniform(-6, 2)).tolist() for _ in range(5)]
+    elif how == 1:
+        p["weights"] = [(np.asarray(w) * np.exp(0.5 * rng.normal(size=s))).tolist()
+                        for w in part["weights"]]
+    elif how == 2:
+        sc = float(part["h"]) * 10 ** rng.uniform(-3, 1)
+        p["center"] = [float(x) + sc * rng.normal() for x in part["center"]]
+    elif how == 3:
+        p["h"] = float(part["h"]) * math.exp(rng.normal())
+    elif how == 4:
+        p["smax"] = max(1.0, float(part["smax"]) * math.exp(2 * rng.normal()))
+    else:
+        p["tilt"] = (rng.normal(size=2) * 10 ** rng.uniform(-9, -1)).tolist()
+    return p
+
+
+def test_greedy_forged_mi_lp_parts_never_fall_below_an_empty_cylinder():
+    # three rings of ten points of the unit cylinder about z: the z axis meets the hull and
+    # every point is at distance ~1 (exact rationals), so MI >= truth and every LP cell
+    # holding e_z must bound above it; a greedy search keeps the forgery that lowers the
+    # bound most (level 16: the honest bound is truth + 4e-8)
+    from reference.solvers.cylinder.mi import _Cells
+    from reference.verifier.cylinder import read_cell
+    from reference.verifier.cylinder_mi import data_frame
+    from reference.verifier.cylinder_mi_lp import mi_lp_upper, read_mi_lp
+    from test_redteam_3d import _ring_points, exact_sq_distances
+    P = _ring_points(10, (0.0, 1.0, 2.0))
+    ps = reference.PointSet(P)
+    C = [F(0), F(0), F(1)]
+    truth = float(sqrt_bounds(min(exact_sq_distances(P, C, [F(0), F(0), F(1)])))[0])
+    model = _Cells(P, C, (np.array([0.0, 0, 1]), np.array([0.0, 0, 1])), [])
+    frame = data_frame(ps, C)
+    rng = np.random.default_rng(4)
+    for key in ((2, 12, 2048, 2047), (2, 16, 32767, 32767)):
+        _, cell = model.evaluate(*key, truth)
+        assert len(cell) == 8
+        rc = read_cell(list(cell[:7]), ps.n)
+        s = len(rc[6])
+        best_part = cell[7]
+        best = mi_lp_upper(ps, rc, read_mi_lp(best_part, s), C, frame, [5000])[0]
+        assert truth <= best < truth + 2e-5
+        for _ in range(40):
+            p = _mutated_mi_part(best_part, rng, s)
+            v = mi_lp_upper(ps, rc, read_mi_lp(p, s), C, frame, [5000])[0]
+            assert v >= truth, (key, p)
+            if v < best:
+                best, best_part = v, p
