@@ -41,13 +41,13 @@ def ellipse(n, arc, rng):
     return ellipse_points((300.0, 200.0), (150.0, 100.0), 0.3, t) + rng.normal(0, 0.5, (n, 2))
 
 
-_DEFAULTS = (lsc.REFINE_FLOOR, geo.REFINE_FLOOR)
+_DEFAULTS = (lsc.REFINE_FLOOR, geo.REFINE_FLOOR, geo.ACCELERATE_AFTER)
 
 
 def _switch(on):
     lsc.REFINE_FLOOR = _DEFAULTS[0] if on else math.inf
     geo.REFINE_FLOOR = _DEFAULTS[1] if on else math.inf
-    geo.ACCELERATE_AFTER = 8 if on else 10 ** 9
+    geo.ACCELERATE_AFTER = _DEFAULTS[2] if on else 10 ** 9
 
 
 def main(argv=None):
