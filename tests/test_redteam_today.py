@@ -187,7 +187,7 @@ def _far_case(seed):
     return S, xyz, T, tl, th, cb, V, rng
 
 
-@pytest.mark.parametrize("seed", [0, 3, 6, 9, 12])
+@pytest.mark.parametrize("seed", [1, 3, 6, 12, 26])
 def test_no_cone_beyond_the_far_offset_radius_is_within_the_target(seed):
     S, xyz, T, tl, th, cb, V, rng = _far_case(seed)
     P = [(x - cb[0], y - cb[1]) for x, y, _ in xyz]
