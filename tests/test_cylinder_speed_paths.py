@@ -243,3 +243,25 @@ def test_zone_2d_matches_an_exact_brute_force():
                 best = w if best is None else min(best, w)
             (w, _), = _zone_2d(Q)[0]
             assert abs(w - best) <= 1e-14 * 10
+
+
+def test_displacement_bound_in_directed_floats_bounds_the_exact_one():
+    """``project_cell``'s ``eps`` (directed float arithmetic) is at least the exact
+    ``max_i |z_i| sin_hi + |w_i| omc_hi`` and within 1e-12 of it, on cells from wide to
+    deep, for float and decimal input far from the origin."""
+    from reference.exact.numbers import sqrt_bounds
+    from reference.verifier.cylinder import project_cell
+    rng = np.random.default_rng(9)
+    P = rng.normal(size=(10, 3)) * [10.0, 10.0, 30.0] + [1e6, -3e4, 7.0]
+    text = tuple(tuple(repr(float(x)) + "7" for x in row) for row in P)
+    o = [Fraction(10**6), Fraction(-3 * 10**4), Fraction(7)]
+    for ps in (PointSet(P), PointSet(np.array([[float(x) for x in r] for r in text]), text)):
+        for k, X, Y in ((2, Fraction(0), Fraction(0)), (9, Fraction(1, 1000), Fraction(0)),
+                        (30, Fraction(3, 2**31), Fraction(-1, 2**30))):
+            side = 1 << (k - 1)
+            cell = (2, k, side, side, X, Y, list(range(10)))
+            pts, sin_hi, omc_hi = cell_coordinates(ps, cell, o)
+            exact_lo = max(abs(z) * sin_hi + sqrt_bounds(x * x + y * y)[0] * omc_hi
+                           for x, y, z in pts)
+            _, eps = project_cell(ps, cell, o)
+            assert eps >= exact_lo and eps <= exact_lo * (1 + Fraction(1, 10**12))

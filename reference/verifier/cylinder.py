@@ -290,18 +290,35 @@ def project_cell(ps: PointSet, cell, o):
 
     Returns ``(xy, eps)``: exact coordinates ``((p - o).e1, (p - o).e2)`` of each point of
     the subset, and a rational ``eps >= max_i (|z_i| sin(d) + |w_i| (1 - cos(d)))`` (module
-    docstring); ``None`` when the cell is too wide for its direction.
+    docstring); ``None`` when the cell is too wide for its direction.  ``eps`` is computed
+    in floats rounded upwards: every operand an upper bound (one step above the correctly
+    rounded ``float`` of a rational), every operation ``+ * sqrt`` of nonnegative numbers
+    (increasing in each operand) followed by one step up, which bounds its exact result;
+    an overflow gives ``inf`` (no bound).
     """
     got = cell_coordinates(ps, cell, o)
     if got is None:
         return None
     pts, sin_hi, omc_hi = got
-    xy, eps = [], Fraction(0)
+    s_hi, m_hi = _float_up(sin_hi), _float_up(omc_hi)
+    xy, eps = [], 0.0
     for x, y, z in pts:
         xy.append((x, y))
-        e = abs(z) * sin_hi + (sqrt_bounds(x * x + y * y)[1] * omc_hi if omc_hi else 0)
+        w = _up(math.sqrt(_up(_up(_float_up(abs(x)) ** 2) + _up(_float_up(abs(y)) ** 2))))
+        e = _up(_up(_float_up(abs(z)) * s_hi) + (_up(w * m_hi) if omc_hi else 0.0))
         eps = max(eps, e)
-    return xy, eps
+    return xy, Fraction(eps)
+
+
+def _up(t: float) -> float:
+    """A float ``>= `` the exact result of the one round-to-nearest operation that gave
+    the float ``t`` (the next float up: the exact value is within half a step)."""
+    return math.nextafter(t, math.inf)
+
+
+def _float_up(q: Fraction) -> float:
+    """A float ``>= q`` (``float`` of a rational is correctly rounded, so one step up)."""
+    return math.nextafter(float(q), math.inf)
 
 
 def lp_lower(ps: PointSet, cell, o, V: float, mc: bool) -> float:
@@ -337,8 +354,10 @@ def mz_cell_lower(ps: PointSet, cell, o, target: float):
         return -math.inf, 0
     xy, eps = pr
     fl = [(float(x), float(y)) for x, y in xy]
-    rnd = max(sqrt_bounds((x - Fraction(a)) ** 2 + (y - Fraction(b)) ** 2)[1]
-              for (x, y), (a, b) in zip(xy, fl))
+    # the rounding of each projected point to floats, bounded above in directed floats
+    rnd = Fraction(max(_up(math.sqrt(_up(_up(_float_up(abs(x - Fraction(a))) ** 2)
+                                         + _up(_float_up(abs(y - Fraction(b))) ** 2))))
+                       for (x, y), (a, b) in zip(xy, fl)))
     if not all(math.isfinite(a) and math.isfinite(b) for a, b in fl):
         return -math.inf, 0
     ps2 = PointSet(np.array(fl, dtype=np.float64).reshape(-1, 2))
