@@ -66,7 +66,9 @@ def main(argv=None):
     warm = cylinder(300, seed=1)
     for _, func in METHODS:
         func(warm, max_cells=60)
-    reference.exact.points.PointSet(cylinder(1 << 16))  # the compiled kernels' first call
+    big = cylinder(1 << 16)  # the compiled kernels' first calls (numba's cache loads)
+    reference.exact.points.PointSet(big)
+    reference.exact.points.validate_points(big, dim=3)
     print(f"clock={args.clock}; ratio = method time / one pass x*n0 + y*n1 + z*n2 (same run)")
     for n in (int(x) for x in args.n):
         P = cylinder(n)
