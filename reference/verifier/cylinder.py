@@ -75,7 +75,8 @@ from reference.verifier.flat_claims import (check_index, check_indices, claim_fi
 
 
 #: most cells a certificate may list (each costs one exact projection and a 2-D bound:
-#: about 20 ms for an MZ cell of 8 points, so 1000 cells verify in about 20 s)
+#: about 5 ms for an MZ cell of 8-10 points, 15-25 ms for 14-16, so 1000 cells verify in
+#: 5-25 s)
 MAX_CELLS = 1000
 
 
@@ -304,7 +305,7 @@ def project_cell(ps: PointSet, cell, o):
     xy, eps = [], 0.0
     for x, y, z in pts:
         xy.append((x, y))
-        w = _up(math.sqrt(_up(_up(_float_up(abs(x)) ** 2) + _up(_float_up(abs(y)) ** 2))))
+        w = _up(math.sqrt(_up(_up_square(_float_up(abs(x))) + _up_square(_float_up(abs(y))))))
         e = _up(_up(_float_up(abs(z)) * s_hi) + (_up(w * m_hi) if omc_hi else 0.0))
         eps = max(eps, e)
     return xy, Fraction(eps)
@@ -314,6 +315,12 @@ def _up(t: float) -> float:
     """A float ``>= `` the exact result of the one round-to-nearest operation that gave
     the float ``t`` (the next float up: the exact value is within half a step)."""
     return math.nextafter(t, math.inf)
+
+
+def _up_square(t: float) -> float:
+    """A float ``>= t^2`` (one IEEE multiplication, then one step up; not ``t ** 2``,
+    whose ``pow`` need not be correctly rounded)."""
+    return math.nextafter(t * t, math.inf)
 
 
 def _float_up(q: Fraction) -> float:
@@ -355,8 +362,8 @@ def mz_cell_lower(ps: PointSet, cell, o, target: float):
     xy, eps = pr
     fl = [(float(x), float(y)) for x, y in xy]
     # the rounding of each projected point to floats, bounded above in directed floats
-    rnd = Fraction(max(_up(math.sqrt(_up(_up(_float_up(abs(x - Fraction(a))) ** 2)
-                                         + _up(_float_up(abs(y - Fraction(b))) ** 2))))
+    rnd = Fraction(max(_up(math.sqrt(_up(_up_square(_float_up(abs(x - Fraction(a))))
+                                         + _up_square(_float_up(abs(y - Fraction(b)))))))
                        for (x, y), (a, b) in zip(xy, fl)))
     if not all(math.isfinite(a) and math.isfinite(b) for a, b in fl):
         return -math.inf, 0
