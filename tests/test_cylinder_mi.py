@@ -176,6 +176,13 @@ def test_forged_region_multipliers_and_tilts_only_weaken(far_cell):
                              for w in part["weights"]]
         lp = read_mi_lp(forged, s)
         assert mi_lp_upper(ps, cell, lp, C, frame, [5000])[0] >= truth, trial
+    # a centre outside the region (the faces' multipliers must then be ignored)
+    r = float(np.ptp(P, axis=0).max())
+    for cen in ([part["center"][0] + 3 * r, part["center"][1]],
+                [part["center"][0], part["center"][1] - 0.6 * r]):
+        forged = {**part, "center": cen, "region": [[1e3] * 16] * 5}
+        lp = read_mi_lp(forged, s)
+        assert mi_lp_upper(ps, cell, lp, C, frame, [5000])[0] >= truth, cen
     for bad in ({"region": [[-1.0] * 16] * 5}, {"region": [[0.0] * 15] * 5},
                 {"tilt": [0.0]}, {"region": "x"}):
         with pytest.raises(reference.CertificateFormatError):
