@@ -27,8 +27,9 @@ at most about two of them on each side (``w <= 2 ulp(y)`` for normal ``y``, sinc
 ``tests/test_interval.py`` checks two steps at binade edges and on random floats).  It
 costs a few plain vector operations instead of ``nextafter``, several times slower per
 element (small arrays, where the number of numpy calls is what costs, still take one
-``nextafter`` step).  (Like the former widening it assumes IEEE arithmetic with gradual underflow,
-numpy's default; a flush-to-zero mode set by some other library would break both.)
+``nextafter`` step).  Like the former widening it assumes IEEE arithmetic with gradual
+underflow, numpy's default; a flush-to-zero mode set by some other library would break
+both.
 
 **Range.**  A finite ``y`` whose widened value overflows gives ``+-inf``: an upper bound
 ``+inf`` (lower ``-inf``) is always valid.  ``y = +inf`` as a lower endpoint means the float
@@ -67,7 +68,6 @@ _MAX = sys.float_info.max
 #: arrays up to this size are widened by one nextafter step (three numpy calls; the
 #: arithmetic widening takes five but is several times cheaper per element)
 _SMALL = 384
-
 
 
 def _widen(x, sign: float):
