@@ -125,6 +125,7 @@ def test_forged_tilt_pieces_only_weaken_or_are_refused(tilt_cell):
     # breaks from -1e300 to 1e300: two pieces, valid but weak
     two = honest[:2]
     assert bound(two, [-1e300, 0.0, 1e300]) <= lb
+    assert bound(two, [-1.7e308, 0.0, 1.7e308]) <= lb  # no overflow warning either
     bad = [
         [{**honest[0], "duals": honest[0]["duals"][:4]}] + honest[1:],
         [{**honest[0], "duals": [[[1.0] * (s - 1), [1.0] * s]] * 5}] + honest[1:],

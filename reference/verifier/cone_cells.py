@@ -141,8 +141,10 @@ def tail_bound(pts, tb: Fraction, eps2: Fraction, upper: bool) -> Fraction | Non
     dz = fl[None, :, 2] - fl[:, None, 2]
     if not upper:
         dz = -dz
-    val = np.where(dz > 0, float(tt) * dz - np.hypot(fl[None, :, 0] - fl[:, None, 0],
-                                                     fl[None, :, 1] - fl[:, None, 1]), -np.inf)
+    with np.errstate(over="ignore", invalid="ignore"):  # breaks near the float limit
+        val = np.where(dz > 0, float(tt) * dz - np.hypot(fl[None, :, 0] - fl[:, None, 0],
+                                                         fl[None, :, 1] - fl[:, None, 1]),
+                       -np.inf)
     pair = np.unravel_index(int(np.argmax(val)), val.shape) if np.isfinite(val.max()) else None
     if pair is None:
         return None

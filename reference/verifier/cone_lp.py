@@ -399,8 +399,16 @@ def tilt_piece_bound(xyz, piece, t_lo: Fraction, t_hi: Fraction, T: Fraction, V:
         affs.append([p - q for p, q in zip(a, b)])
     lam = _box_min(affs[0], h, T, t_lo, t_hi)
     verts = [(tp, (s1 * T, s2 * T)) for tp in (t_lo, t_hi) for s1 in (1, -1) for s2 in (1, -1)]
-    M = [max(_at(ell[i], tp, tau) for i in I) - min(_at(ups[j], tp, tau) for j in J)
-         for tp, tau in verts]
+    M = []  # max_I l_i - min_J u_j at each vertex, as _at: a_0 + a_5 t' + (a_3 + a_6 t') tau_1 ...
+    for tp in (t_lo, t_hi):
+        rl = [(a[0] + a[5] * tp, T * (a[3] + a[6] * tp), T * (a[4] + a[7] * tp))
+              for a in (ell[i] for i in I)]
+        ru = [(a[0] + a[5] * tp, T * (a[3] + a[6] * tp), T * (a[4] + a[7] * tp))
+              for a in (ups[j] for j in J)]
+        for s1 in (1, -1):
+            for s2 in (1, -1):
+                M.append(max(b + s1 * x + s2 * y for b, x, y in rl)
+                         - min(b + s1 * x + s2 * y for b, x, y in ru))
     lines = []  # (M(v), Lf(v) - M(v)) for every face and vertex
     for a, face in zip(affs[1:], FACES):
         dm = delta_min(a, h, face)

@@ -18,10 +18,11 @@ import numpy as np
 from reference.exact.points import PointSet
 from reference.solvers.cylinder._common import _cell_geometry, _chart
 from reference.verifier.circle import closing_target, slack_of
-from reference.exact.numbers import sqrt_bounds
+from reference.exact.numbers import float_down, sqrt_bounds
 from reference.verifier.cone_cells import (cone_cell_lower, far_pair, MAX_PIECES, MAX_PIECES_TOTAL,
                                            piece_bound,
-                                           read_cone_cell, read_piece, ring_bound)
+                                           read_cone_cell, read_piece, ring_bound,
+                                           tail_bound)
 from reference.verifier.cylinder import cell_coordinates
 from reference.verifier.cone_lp import tilt_of
 from reference.solvers.cone._tilt import tilt_piece
@@ -168,10 +169,11 @@ def _breaks(t_star, b0, bm, width=0.01):
 
 
 def make_cell(ps: PointSet, f, k, i, j, star, sub, Cf, C, t_claim, a, target,
-              max_pieces: int = 12, tilt: bool = True):
+              max_pieces: int = 12, tilt: bool = True, parent_breaks=None):
     """One witness cell and the verifier's exact bound of it: ``(bound, cell)``; with
     ``tilt``, a cell narrow enough (tilt bound at most 1) gets tilt pieces
-    (:mod:`reference.verifier.cone_lp`), the others the first-order pieces."""
+    (:mod:`reference.verifier.cone_lp`), the others the first-order pieces; a tilt cell
+    starts from ``parent_breaks`` when given."""
     v = ps.values
     X, Y, u, sin_d = _cell_geometry(f, k, i, j, star)
     cell0 = [f, k, i, j, X, Y, sub]
@@ -230,7 +232,11 @@ def make_cell(ps: PointSet, f, k, i, j, star, sub, Cf, C, t_claim, a, target,
                 best = float(rb), {"ring": ring}
         return best
 
-    breaks = [b for b in _breaks(t0, b0, bm, width=0.04)]
+    if parent_breaks is not None and Tq is not None:
+        # a child cell starts from its parent's cuts: most of them are still needed
+        breaks = [b0] + [b for b in parent_breaks if b0 < b < bm] + [bm]
+    else:
+        breaks = [b for b in _breaks(t0, b0, bm, width=0.04)]
     pieces = [piece(lo, hi) for lo, hi in zip(breaks, breaks[1:])]
     while len(pieces) < max_pieces:
         w = min(range(len(pieces)), key=lambda q: pieces[q][0])
@@ -238,13 +244,29 @@ def make_cell(ps: PointSet, f, k, i, j, star, sub, Cf, C, t_claim, a, target,
             break  # done, or hopeless until the direction cell is split
         lo, hi = breaks[w], breaks[w + 1]
         mid = math.tan((math.atan(lo) + math.atan(hi)) / 2)
-        if not lo < mid < hi or hi - lo < 1e-9:
+        if Tq is not None and lo <= t0 <= hi:
+            # the width has a kink at the claimed angle: a tilt piece there loses about
+            # W t d / (1 + t^2)^1.5 for its width d (the cos(alpha) bound), its neighbours
+            # gain the kink's slope: cut at the kink, then close to it
+            if lo < t0 < hi:
+                mid = t0
+            elif t0 == lo:
+                mid = lo + (hi - lo) / 64
+            else:
+                mid = hi - (hi - lo) / 64
+        if not lo < mid < hi or hi - lo < 1e-15 * (1 + abs(lo)):
             break
         breaks.insert(w + 1, mid)
         pieces[w:w + 1] = [piece(lo, mid), piece(mid, hi)]
     cell = cell0 + [[float(b) for b in breaks], [d for _, d in pieces]]
-    lb = cone_cell_lower(ps, read_cone_cell(cell, ps.n), C, target)
-    return lb, cell
+    if Tq is None:
+        return cone_cell_lower(ps, read_cone_cell(cell, ps.n), C, target), cell
+    # the verifier's bound of the cell (cone_cell_lower) from the exact bounds in hand
+    tails = [tail_bound(xyz_q, Fraction(breaks[-1]), eps2_q, True),
+             tail_bound(xyz_q, Fraction(breaks[0]), eps2_q, False)]
+    if any(x is None for x in tails):
+        return -math.inf, cell
+    return min([float_down(min(tails + [V]))] + [b for b, _ in pieces]), cell
 
 
 def branch_and_bound(ps: PointSet, C, o, a, psi, upper: float, sub, *, max_cells: int = 300,
@@ -259,9 +281,9 @@ def branch_and_bound(ps: PointSet, C, o, a, psi, upper: float, sub, *, max_cells
     t_claim = math.tan(psi)
     t_start = time.monotonic()
 
-    def evaluate(f, k, i, j):
+    def evaluate(f, k, i, j, parent_breaks=None):
         return make_cell(ps, f, k, i, j, star, sub, Cf, C, t_claim, np.asarray(a, float),
-                         target)
+                         target, parent_breaks=parent_breaks)
 
     heap, count = [], 0
     level = START_LEVEL if max_cells >= 3 << (2 * START_LEVEL) else 0
@@ -285,6 +307,6 @@ def branch_and_bound(ps: PointSet, C, o, a, psi, upper: float, sub, *, max_cells
         for di in (0, 1):
             for dj in (0, 1):
                 count += 1
-                lb2, c2 = evaluate(f, k + 1, 2 * i + di, 2 * j + dj)
+                lb2, c2 = evaluate(f, k + 1, 2 * i + di, 2 * j + dj, cell[7])
                 heapq.heappush(heap, (lb2, count, c2))
     return [c for _, _, c in heap]

@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from reference.exact.numbers import float_down
 from reference.verifier.cone_lp import far_pair_tilt, read_tilt_piece, tilt_piece_bound
 from reference.verifier.cylinder_lp import FACES
 
@@ -105,23 +106,33 @@ def tilt_piece(P, w, cbar, xyz_q, Tq: Fraction, t_lo: float, t_hi: float, target
     VR = max(target, 0.0) * math.sqrt(1 + tm * tm * (1 + T * T))
     H = far_estimate(P, w, VR, t_lo, t_hi, T)
     scale = float(np.abs(P).max()) + 1e-300
-    hs = [1.02 * H, 0.35 * H] if H is not None and H > 0 else [1e-3 * scale]
+    # a box holding every offset the far-offset exclusion leaves needs no face weights
+    # (the faces' bound is at least the box's); a smaller box needs all five
+    # (near the optimum the remainder (sqrt2 h + w T)^2 / 2m wants smaller boxes, down to
+    # the size by which the tilt moves the points)
+    hs = [(1.02 * H, False)] + [(f * H, True) for f in (0.35, 0.1, 0.03, 0.01)] \
+        if H is not None and H > 0 else [(1e-3 * scale, True)]
     best = (-math.inf, None)
     V = Fraction(max(target, 0.0))
-    for h in hs:
+    for h, faces in hs:
         h = max(h, 1e-12 * scale)
-        sols = [tilt_lp(P, w, h, T, t_lo, t_hi)] + [tilt_lp(P, w, h, T, t_lo, t_hi, fix)
-                                                    for fix in FACES]
+        sols = [tilt_lp(P, w, h, T, t_lo, t_hi)]
+        if sols[0] is None:
+            continue
+        sols += [tilt_lp(P, w, h, T, t_lo, t_hi, fix) for fix in FACES] if faces else \
+            sols * 4
         if any(s is None for s in sols):
             continue
         d = {"center": [float(cbar[0]), float(cbar[1])], "h": float(h),
              "duals": [[_norm(s[1]), _norm(s[2])] for s in sols]}
         pb = tilt_piece_bound(xyz_q, read_tilt_piece(d, len(w)), Fraction(t_lo),
                               Fraction(t_hi), Tq, V, cache)
-        val = -math.inf if pb is None else float(pb)
+        val = -math.inf if pb is None else float_down(pb)
+        prev = best[0]
         if val > best[0] or best[1] is None:
             best = (val, d)
-        if val >= target:
+        # smaller boxes, while they help
+        if val >= target or (faces and not val > prev):
             break
     if best[1] is None:
         best = (-math.inf, {"center": [float(cbar[0]), float(cbar[1])], "h": 1.0,
