@@ -23,8 +23,11 @@ Targets and the independent truth each attack is checked against:
   multipliers and tilts on a real LP cell never give an upper bound below an explicit empty
   cylinder whose axis meets the hull.
 
-Nothing found in these attacks is false (see the report in ``/tmp/h3``); every test here is a
-regression that would fail on a false bound.
+No false bound was found by these attacks (the longer searches are reported in
+``/tmp/h3/REDTEAM_FINDINGS.md``); every test here would fail on a false bound.  Found while
+writing this file: a numpy overflow RuntimeWarning escaping ``verify()`` for cone breaks near
+the largest float (``cone_cells.tail_bound``; pinned as a strict xfail, fixed in 33e363b,
+now the regression ``test_breaks_at_the_float_limit_are_a_weak_bound_not_a_warning``).
 """
 
 from __future__ import annotations
@@ -308,12 +311,10 @@ def test_hostile_tilt_piece_values_weaken_or_are_refused(optimum_cell):
         assert got is None or got <= lb
 
 
-@pytest.mark.xfail(strict=True, raises=RuntimeWarning,
-                   reason="cone_cells.tail_bound multiplies the float break by dz outside "
-                          "numpy.errstate: breaks near the largest float raise a numpy "
-                          "overflow RuntimeWarning, which escapes cone_cell_lower and verify() "
-                          "when warnings are errors (this suite's filterwarnings)")
 def test_breaks_at_the_float_limit_are_a_weak_bound_not_a_warning(optimum_cell):
+    # found here (first a strict xfail): tail_bound multiplied the float break by dz outside
+    # numpy.errstate, so breaks near the largest float raised an overflow RuntimeWarning that
+    # escaped cone_cell_lower and verify() with warnings as errors; fixed in 33e363b
     P, ps, C, Cf, sub, lb, rc, _ = optimum_cell
     cell, honest = _as_text(rc)
     cell[7] = [-MAX, 0.0, MAX]
