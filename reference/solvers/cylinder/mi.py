@@ -97,14 +97,34 @@ def slp_inscribed(v, o, a, iters: int = 200, active: int = 200):
 
 def _start(v):
     """The best of short sequential LPs from the three principal axes (each through the
-    Kasa centre of the projections) and from :func:`start_axis`: a short bore's most
-    circular projection need not be along its axis."""
+    Kasa centre of the projections), from :func:`start_axis` and from the three most
+    circular projections among 64 directions spread over the half sphere: a short bore's
+    most circular projection need not be along its axis, and for a length near ``sqrt 6``
+    radii the inertia tensor is nearly isotropic (its axes are then arbitrary)."""
     c = v - v.mean(axis=0)
     _, vecs = np.linalg.eigh(c.T @ c)
     starts = [start_axis(v)]
     for k in range(3):
         a, e1, e2 = frame(vecs[:, k])
         cx, cy = kasa(c @ e1, c @ e2)
+        starts.append((v.mean(axis=0) + cx * e1 + cy * e2, a))
+    # a Fibonacci spiral on the half sphere; each direction scored on <= 2048 points by the
+    # relative spread of the radii about the projections' Kasa centre
+    k = np.arange(64) + 0.5
+    zz = k / 64
+    ph = np.pi * (1 + 5 ** 0.5) * k
+    dirs = np.column_stack([np.sqrt(1 - zz * zz) * np.cos(ph), np.sqrt(1 - zz * zz) * np.sin(ph),
+                            zz])
+    cs = c[::max(1, len(c) // 2048)]
+    scored = []
+    for u in dirs:
+        a, e1, e2 = frame(u)
+        x, y = cs @ e1, cs @ e2
+        cx, cy = kasa(x, y)
+        rr = np.hypot(x - cx, y - cy)
+        scored.append((float(rr.std() / max(float(rr.mean()), 1e-300)), cx, cy, e1, e2, a))
+    scored.sort(key=lambda t: t[0])
+    for _, cx, cy, e1, e2, a in scored[:3]:
         starts.append((v.mean(axis=0) + cx * e1 + cy * e2, a))
     best = None
     for o, a in starts:
