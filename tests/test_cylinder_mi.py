@@ -323,6 +323,19 @@ def test_mz_inner_cylinder_is_at_most_the_mi(one):
     assert mz.r_inner <= res.bounds[1] + slack
 
 
+@pytest.mark.parametrize("seed", [13, 15])
+def test_the_start_finds_the_axis_of_a_nearly_isotropic_bore(seed):
+    """Bores 2.6 radii long have a nearly isotropic inertia tensor (its axes were 45-80
+    degrees off); the start axis is within a degree of the constructed one and the local
+    optimum is at least the exact 2-D MIC along the constructed axis."""
+    from reference.solvers.cylinder._common import distances
+    from reference.solvers.cylinder.mi import _start, slp_inscribed
+    P, axis = bore(seed)
+    o, a = slp_inscribed(P, *_start(P))
+    assert abs(float(a @ axis)) > math.cos(math.radians(1.0))
+    assert float(distances(P, o, a)[0].min()) >= mic_along(P, axis) * (1 - 1e-9)
+
+
 def test_too_few_and_flat_points_are_refused():
     with pytest.raises(reference.InvalidInputError):
         reference.maximum_inscribed_cylinder(np.zeros((4, 3)))
