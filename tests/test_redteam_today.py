@@ -7,7 +7,7 @@ Targets and the independent truth each attack is checked against:
   with cancellation on hostile floats (zeros of both signs, subnormals, the largest floats,
   overflowing products) must enclose the exact ``Fraction`` value of the chain at every
   step, on the arithmetic path and on the ``nextafter`` path;
-* ``reference/verifier/cylinder.py`` (``integer_frame``): the same rationals as
+* ``reference/verifier/cylinder_cells.py`` (``integer_frame``): the same rationals as
   ``stereo_direction`` / ``householder_frame`` for hostile ``X, Y`` (huge and tiny
   denominators, zero, signs);
 * ``reference/verifier/cone_lp.py`` (tilt pieces): (a) each linear model against the exact
@@ -46,8 +46,8 @@ from reference.exact.interval import Interval
 from reference.exact.numbers import sqrt_bounds
 from reference.solvers.cone._cells import float_frame
 from reference.verifier import cone_cells as vc, cone_lp
-from reference.verifier.cylinder import (cell_coordinates, householder_frame, integer_frame,
-                                         stereo_direction)
+from reference.verifier.cylinder_cells import (cell_coordinates, householder_frame,
+                                               integer_frame, stereo_direction)
 from test_cone_mz import _cell_data, two_cones, widths
 
 MAX = sys.float_info.max
