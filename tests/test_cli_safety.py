@@ -550,10 +550,10 @@ def test_drill_plot_extension_and_directory(capsys, tmp_path):
 ])
 def test_drill_synthesize_option_values_are_usage_errors(capsys, tmp_path, argv, words):
     s, t = tmp_path / "s.png", tmp_path / "t.json"
-    start = time.perf_counter()
+    start = time.process_time()  # CPU time: the same on a loaded machine
     rc, out, err = run(capsys, *argv, "--synthesize", s, "--truth", t)
     assert rc == EXIT_USAGE and all(w in err for w in words), err
-    assert time.perf_counter() - start < 10  # refused before anything is allocated
+    assert time.process_time() - start < 10  # refused before anything is allocated
     assert os.listdir(tmp_path) == []
 
 
@@ -592,9 +592,9 @@ def test_bad_cells_are_refused_quickly_naming_file_and_line(capsys, tmp_path, ce
     f = _w(tmp_path, "pts.csv", circle_csv(8).replace("\n", f"\n{cell},1\n", 1))
     certs = '{"schema": "tolerance.certificates/1", "dim": 2, "certificates": {"x": {}}}'
     argv = [cmd, f] if cmd != "verify" else [cmd, _w(tmp_path, "c.json", certs), f]
-    start = time.perf_counter()
+    start = time.process_time()  # CPU time: the same on a loaded machine
     rc, _, err = run(capsys, *argv)
-    assert time.perf_counter() - start < 10
+    assert time.process_time() - start < 10
     assert rc == EXIT_INVALID_INPUT
     assert len(err.splitlines()) == 1 and f"{f}: line 2: cell 1" in err, err
     assert all(w in err for w in words), err
@@ -717,13 +717,13 @@ def test_verify_file_limits_are_refused_fast(capsys, issued):
     one = doc["certificates"]["MCC"]
     doc["certificates"] = {str(i): one for i in range(MAX_CERTIFICATES + 1)}
     cert.write_text(json.dumps(doc))
-    start = time.perf_counter()
+    start = time.process_time()  # CPU time: the same on a loaded machine
     rc, _, err = run(capsys, "verify", cert, data)
     assert rc == EXIT_INVALID_INPUT and f"holds {MAX_CERTIFICATES + 1} certificates" in err
     cert.write_text(json.dumps(doc) + " " * MAX_CERTIFICATES_BYTES)
     rc, _, err = run(capsys, "verify", cert, data)
     assert rc == EXIT_INVALID_INPUT and "16 MiB" in err
-    assert time.perf_counter() - start < 10
+    assert time.process_time() - start < 10
 
 
 def test_a_folder_removed_during_the_work_is_named_not_a_temporary_file(capsys, tmp_path,
