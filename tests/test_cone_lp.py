@@ -11,6 +11,7 @@ minimum zone).
 from __future__ import annotations
 
 from fractions import Fraction
+import functools
 import math
 
 import numpy as np
@@ -47,16 +48,29 @@ def _tilt_cones(rng, rc, Cf, cbar, h, t_lo, t_hi, n):
         yield u, o, math.atan(tp * nrm)
 
 
-@pytest.fixture(scope="module", params=["optimum", "off-axis"])
-def tilt_cell(request):
+@functools.lru_cache(maxsize=None)
+def _tilt_cell(where):
     P = two_cones(w=1e-3, seed=1)
-    # a cell of 2^-10 about the axis e_z, and a coarse one 50 degrees off (both tilt cells)
-    cellid = (2, 10, 512, 512) if request.param == "optimum" else (0, 2, 0, 2)
-    return (request.param, P) + _cell_data(P, *cellid, 0.99e-3)
+    # cells of 2^-10 and 2^-22 about the axis e_z, and a coarse one 50 degrees off (all
+    # tilt cells); the deep one against the closing target, so that its bound is sharp
+    cellid = {"optimum": (2, 10, 512, 512), "deep": (2, 22, 1 << 21, 1 << 21),
+              "off-axis": (0, 2, 0, 2)}[where]
+    target = 0.9999999996e-3 if where == "deep" else 0.99e-3
+    return (where, P, target) + _cell_data(P, *cellid, target)
+
+
+@pytest.fixture(scope="module", params=["optimum", "deep", "off-axis"])
+def tilt_cell(request):
+    return _tilt_cell(request.param)
+
+
+@pytest.fixture(scope="module", params=["optimum", "off-axis"])
+def forge_cell(request):
+    return _tilt_cell(request.param)
 
 
 def test_every_tilt_piece_is_below_the_width_of_every_sampled_cone(tilt_cell):
-    where, P, ps, C, Cf, sub, lb, rc, (o, a, psi) = tilt_cell
+    where, P, target, ps, C, Cf, sub, lb, rc, (o, a, psi) = tilt_cell
     assert {p[0] for p in rc[8]} == {"tilt"}
     S = P[rc[6]]
     xyz, sin_hi, omc = cell_coordinates(ps, rc[:7], C)
@@ -64,7 +78,7 @@ def test_every_tilt_piece_is_below_the_width_of_every_sampled_cone(tilt_cell):
     rng = np.random.default_rng(11)
     least = math.inf
     for t_lo, t_hi, piece in zip(rc[7], rc[7][1:], rc[8]):
-        pb = cone_lp.tilt_piece_bound(xyz, piece, t_lo, t_hi, T, Fraction(0.99e-3))
+        pb = cone_lp.tilt_piece_bound(xyz, piece, t_lo, t_hi, T, Fraction(target))
         if pb is None:
             continue
         cbar = [float(x) for x in piece[1]]
@@ -80,6 +94,9 @@ def test_every_tilt_piece_is_below_the_width_of_every_sampled_cone(tilt_cell):
         assert 0.9e-3 <= lb <= widths(S, a, o, psi)
         first, _ = _cell_data(P, 2, 10, 512, 512, 0.99e-3, tilt=False)[4:6]
         assert first < 0
+    elif where == "deep":
+        # within 1e-10 of the optimum (W = 1e-3 up to rounding), and below the claimed cone
+        assert 1e-3 - 1e-10 <= lb <= widths(S, a, o, psi) * (1 + 1e-12)
     else:
         assert lb == pytest.approx(0.99e-3)  # the target: every cone there is wider
 
@@ -95,15 +112,14 @@ def test_tilt_pieces_are_quadratic_in_the_cell():
     assert losses[1] < losses[0] / 3, losses
 
 
-def test_forged_tilt_pieces_only_weaken_or_are_refused(tilt_cell):
-    where, P, ps, C, Cf, sub, lb, rc, _ = tilt_cell
+def test_forged_tilt_pieces_only_weaken_or_are_refused(forge_cell):
+    where, P, target, ps, C, Cf, sub, lb, rc, _ = forge_cell
     cell = [rc[0], rc[1], rc[2], rc[3], float(rc[4]), float(rc[5]), rc[6],
             [float(b) for b in rc[7]]]
     s = len(rc[6])
     honest = [{"center": [float(x) for x in p[1]], "h": float(p[2]),
                "duals": [[[float(x) for x in y], [float(x) for x in z]] for y, z in p[3]]}
               for p in rc[8]]
-    target = 0.99e-3
 
     def bound(pieces, breaks=None):
         c = cell + [pieces]
