@@ -42,7 +42,6 @@ becomes ``-max``; ``y = +inf`` as an upper endpoint stays ``+inf`` (``-inf`` as 
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
 
@@ -62,7 +61,7 @@ _ABS = 2.0 ** -1074
 
 
 #: the largest finite float
-_MAX = sys.float_info.max
+_MAX = float(np.finfo(np.float64).max)
 
 
 #: arrays up to this size are widened by one nextafter step (three numpy calls; the
