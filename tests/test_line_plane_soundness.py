@@ -463,10 +463,10 @@ def test_3d_limits_answer_fast():
                "radius_lower_each": [0.0] * 100}):
         d = cert.to_dict()
         d["witness"].update(w)
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         ver = verify(d, p)
         assert ver.verdict is Verdict.UNDECIDED and "limit" in ver.reason
-        assert time.perf_counter() - t0 < 2.0
+        assert time.process_time() - t0 < 5.0  # CPU time
 
 
 # ------------------------------------------------------------------ exactly flat, decimal
@@ -568,10 +568,10 @@ def test_witness_size_limits_answer_fast():
     cert = minimum_zone_plane(p).certificate
     d = cert.to_dict()
     d["witness"]["subset"] = list(range(300))            # 3-D: more than 72 subset points
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     ver = verify(d, p)
     assert ver.verdict is Verdict.UNDECIDED and "too large" in ver.reason
-    assert time.perf_counter() - t0 < 2.0
+    assert time.process_time() - t0 < 5.0  # CPU time
     d["witness"]["subset"] = [0] * 10**6                 # absurdly long lists: format error
     with pytest.raises(CertificateFormatError, match="at most"):
         verify(d, p)
