@@ -148,7 +148,10 @@ def perpendicular_mutations(cert, n):
         out.append((("claim", "width"), w * f))
     out += [(("claim", "width"), v) for v in (0.0, 0, 1e308, 1e-308, 5e-324, 10**400, -w,
                                              float("inf"), "1/0", "nan", True, "1" * 5000,
-                                             str(w), "1e999")]
+                                             str(w), "1e999",
+                                             # above the largest float, below 2**1024: float()
+                                             # of them overflows (were an OverflowError)
+                                             "1.7976931348623159e308", 2**1024 - 2**970)]
     for eps in (1e-15, 1e-9, 1e-3):
         t = list(nrm)
         t[0] += eps
@@ -163,6 +166,7 @@ def perpendicular_mutations(cert, n):
         out.append((("claim", "point"), [pt[j] + far * direction[j] for j in range(dim)]))
     out += [(("claim", "point"), [pt[0] + 1e-6] + pt[1:]),
             (("claim", "point"), [10**400] * dim), (("claim", "point"), ["1/3"] * dim),
+            (("claim", "point"), ["-1.7976931348623159e308"] * dim),
             (("claim", "origin"), DELETE), (("claim", "origin"), n), (("claim", "origin"), -1),
             (("claim", "origin"), 0), (("claim", "origin"), True)]
     # contacts: permuted, duplicated, dropped, all points, none

@@ -28,7 +28,7 @@ _RATIONAL = re.compile(r"[+-]?[0-9]+(/[0-9]+)?")
 _DECIMAL = re.compile(r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]{1,3})?")
 
 
-_FLOAT_MAX = Fraction(2) ** 1024
+_FLOAT_MAX = Fraction(2**1024 - 2**971)  # the largest finite float, exactly
 
 
 def claim_number(x, what: str) -> Fraction:
@@ -53,7 +53,7 @@ def claim_number(x, what: str) -> Fraction:
     if isinstance(x, bool) or not isinstance(x, (int, float, str)):
         raise CertificateFormatError(f"certificate {what} must be a number; got {x!r:.60}")
     if isinstance(x, int):
-        if abs(x) >= 2**1024:
+        if abs(x) > _FLOAT_MAX:
             raise CertificateFormatError(
                 f"certificate {what} must be a number within the float range; got an "
                 f"integer of {len(str(abs(x)))} digits")
@@ -77,7 +77,7 @@ def claim_number(x, what: str) -> Fraction:
     else:
         raise CertificateFormatError(f"certificate {what} must be a number or a string "
                                      f"'p/q' or a decimal; got {t[:40]!r}")
-    if abs(q) >= _FLOAT_MAX:
+    if abs(q) > _FLOAT_MAX:  # beyond it float() overflows (1.7976931348623159e308 too)
         raise CertificateFormatError(f"certificate {what} must be a number within the float "
                                      f"range; got {t[:40]!r}")
     return q
