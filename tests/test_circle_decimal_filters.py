@@ -17,7 +17,7 @@ import pytest
 import reference
 from reference import Certificate, Verdict
 from reference.solvers.circle import mic
-from reference.verifier.circle_geometry import radial_classify
+from reference.verifier.circle_radial import radial_classify
 from tests import oracles as O
 
 

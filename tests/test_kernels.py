@@ -16,7 +16,7 @@ import pytest
 
 from reference.exact import passes
 from reference.exact.points import PointSet, validate_points
-from reference.verifier.circle_geometry import exact_extremes
+from reference.verifier.circle_radial import exact_extremes
 
 pytest.importorskip("numba")
 

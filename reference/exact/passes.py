@@ -143,7 +143,7 @@ def radial_outside(v, cx, cy, lo2, hi2):
 
 def extreme_candidates(v, cx, cy, e, band):
     """The points that may be an extreme of the distances from ``(cx, cy)`` or lie within
-    ``band`` of one, as :func:`reference.verifier.circle_geometry.exact_extremes` selects
+    ``band`` of one, as :func:`reference.verifier.circle_radial.exact_extremes` selects
     them: with ``(M, m)`` the float ``(max d2, min d2)`` and ``e`` the bound on the error
     of a float ``d2``, the rows with ``d2 >= thr_out`` or ``d2 <= thr_in``, where
     ``s = sqrt(max(M - e, 0)) (1 - 4u) - band (1 + 4u)``,

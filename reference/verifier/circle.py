@@ -25,11 +25,11 @@ from reference.exact.points import PointSet, validate_points
 from reference.verifier.certificate import (Certificate, finite_float, register_verifier,
                                             Verdict, Verification)
 from reference.verifier.circle_geometry import (candidate_centres, candidate_distance_lower,
-                                                centre_floats, exact_candidate_centre,
-                                                exact_extremes, exact_width_lower,
+                                                exact_candidate_centre, exact_width_lower,
                                                 far_width_lower, mzc_candidate_ids,
                                                 strip_width_bounds, subset_intervals,
                                                 width_bounds)
+from reference.verifier.circle_radial import centre_floats, exact_extremes
 
 
 #: relative part of the verifier's slack on a zone width

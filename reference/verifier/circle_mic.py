@@ -21,11 +21,10 @@ from reference.verifier.certificate import (Certificate, finite_float, register_
                                             Verdict, Verification)
 from reference.verifier.circle import (check_indices, contact_mismatch, distinct_indices,
                                        read_exact_center, slack_of, too_far)
-from reference.verifier.circle_geometry import (candidate_centres, centre_floats,
-                                                exact_candidate_centre, exact_extremes,
+from reference.verifier.circle_geometry import (candidate_centres, exact_candidate_centre,
                                                 exact_nearest_upper, mzc_candidate_ids,
-                                                nearest_bounds, orient_signs, radial_classify,
-                                                subset_intervals)
+                                                nearest_bounds, orient_signs, subset_intervals)
+from reference.verifier.circle_radial import centre_floats, exact_extremes, radial_classify
 
 
 #: largest subset the MIC verifier enumerates (O(s^3) candidates)

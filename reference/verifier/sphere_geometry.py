@@ -73,7 +73,7 @@ from reference.exact.passes import blocks, CHUNK
 from reference.exact.numbers import (float_down, float_up, sqdist_error_bound, sqrt_bounds,
                                      TINY, U)
 from reference.exact.points import PointSet
-from reference.verifier.circle_geometry import Extremes
+from reference.verifier.circle_radial import Extremes
 
 
 _BBOX3 = weakref.WeakKeyDictionary()
@@ -170,7 +170,7 @@ def radial_pass3(v, c, select=None):
 def extremes3(ps: PointSet, C, band: float = 0.0, *, idx=None,
               max_exact: int = 200_000) -> Extremes | None:
     """Exact extreme distances of the points (or of ``idx``) from the exact centre ``C``,
-    as the circles' :class:`reference.verifier.circle_geometry.Extremes` (``outer`` /
+    as the circles' :class:`reference.verifier.circle_radial.Extremes` (``outer`` /
     ``inner``: the points within ``band`` of the extreme spheres).
 
     Float pass: ``d2f = fl(|p - cf|^2)`` is within ``e`` of the exact ``|P - C|^2``

@@ -172,7 +172,7 @@ def assert_zone_contains(points, center, r_inner: float, r_outer: float) -> None
     AssertionError: point 1 lies outside the outer circle r=1.05
     """
     ps = reference.validate_points(points, dim=2)
-    from reference.verifier.circle_geometry import radial_classify  # the verifier's own exact check
+    from reference.verifier.circle_radial import radial_classify  # the verifier's own exact check
     from reference.exact.numbers import exact_number
     c = (exact_number(center[0], "center[0]"), exact_number(center[1], "center[1]"))
     sg = radial_classify(ps, c, [r_inner, r_outer])

@@ -19,8 +19,8 @@ from reference.exact.points import PointSet
 from reference.solvers.circle.common import circle_points, CircleResult, Prepared
 from reference.verifier.certificate import Certificate, verify
 from reference.verifier.circle import distinct_indices, mec_exact_lower, slack_of
-from reference.verifier.circle_geometry import (exact_candidate_centre, exact_extremes,
-                                                mzc_candidate_ids)
+from reference.verifier.circle_geometry import exact_candidate_centre, mzc_candidate_ids
+from reference.verifier.circle_radial import exact_extremes
 
 
 # ---------------------------------------------------------------------------------- MCC

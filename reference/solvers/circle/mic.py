@@ -23,8 +23,8 @@ from reference.solvers.passes import _kernels
 from reference.verifier.certificate import Certificate, verify
 from reference.verifier.circle import slack_of
 from reference.verifier.circle_geometry import (candidate_centres, exact_candidate_centre,
-                                                exact_extremes, mzc_candidate_ids,
-                                                nearest_bounds, orient_signs)
+                                                mzc_candidate_ids, nearest_bounds, orient_signs)
+from reference.verifier.circle_radial import exact_extremes
 from reference.verifier.circle_mic import (disc_intervals, exact_in_hull, fan_of, fan_rest,
                                            hull_outside)
 

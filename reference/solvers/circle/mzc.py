@@ -19,8 +19,8 @@ from reference.solvers.circle.common import (circle_points, CircleResult, Prepar
                                              subset_choices)
 from reference.verifier.certificate import Certificate, verify
 from reference.verifier.circle import distinct_indices, mzc_lower_bound, slack_of, too_far
-from reference.verifier.circle_geometry import (exact_candidate_centre, exact_extremes,
-                                                mzc_candidate_ids)
+from reference.verifier.circle_geometry import exact_candidate_centre, mzc_candidate_ids
+from reference.verifier.circle_radial import exact_extremes
 
 
 # ---------------------------------------------------------------------------------- MZC
