@@ -20,14 +20,14 @@ import pytest
 import reference
 from reference import Verdict, verify
 from reference.exact.points import PointSet
-from reference.verifier import cylinder as cy
+from reference.verifier import cylinder as cy, cylinder_cells as cc
 from reference.verifier.cylinder_lp import _far_offset, lp_cell_lower, read_lp
 from test_cylinder_zone import mzc_along, synthetic, width_about
 
 
 def _frame(cell):
-    u = cy.stereo_direction(cell[4], cell[5])
-    e1, e2 = cy.householder_frame(u)
+    u = cc.stereo_direction(cell[4], cell[5])
+    e1, e2 = cc.householder_frame(u)
     return [np.array([float(t) for t in e]) for e in (e1, e2, u)]
 
 
@@ -96,7 +96,7 @@ def test_far_offset_exclusion_holds_on_sampled_axes(lp_case):
     rng = np.random.default_rng(2)
     V = 3 * res.verification.upper_bound
     for cell in lps[:6]:
-        pts, sin_hi, omc_hi = cy.cell_coordinates(ps, cell, C)
+        pts, sin_hi, omc_hi = cc.cell_coordinates(ps, cell, C)
         cx, cy_ = cell[7][0]
         T = Fraction(math.nextafter(float(sin_hi / (1 - omc_hi)), math.inf))
         H = _far_offset([(x - cx, y - cy_, w) for x, y, w in pts], Fraction(V), T)

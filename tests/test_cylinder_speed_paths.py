@@ -17,9 +17,9 @@ import pytest
 import reference
 from reference.exact.points import PointSet
 from reference.solvers.cylinder._common import distances, fit_axis
-from reference.verifier.cylinder import (_float_candidates, axis_extremes, cell_angle,
-                                         cell_coordinates, cell_corners, householder_frame,
-                                         stereo_direction)
+from reference.verifier.cylinder import _float_candidates, axis_extremes
+from reference.verifier.cylinder_cells import (cell_angle, cell_coordinates, cell_corners,
+                                               householder_frame, stereo_direction)
 
 
 def brute_extremes(ps, C, A):
@@ -213,7 +213,7 @@ def test_zone_2d_matches_an_exact_brute_force():
     radius on ring-like subsets, as the cells' estimates need."""
     from decimal import Decimal, localcontext
     from itertools import combinations
-    from reference.solvers.cylinder._common import _zone_2d
+    from reference.solvers.cylinder._exchange import _zone_2d
     from reference.verifier.circle_geometry import exact_candidate_centre
 
     def root(q):
@@ -250,7 +250,7 @@ def test_displacement_bound_in_directed_floats_bounds_the_exact_one():
     ``max_i |z_i| sin_hi + |w_i| omc_hi`` and within 1e-12 of it, on cells from wide to
     deep, for float and decimal input far from the origin."""
     from reference.exact.numbers import sqrt_bounds
-    from reference.verifier.cylinder import project_cell
+    from reference.verifier.cylinder_cells import project_cell
     rng = np.random.default_rng(9)
     P = rng.normal(size=(10, 3)) * [10.0, 10.0, 30.0] + [1e6, -3e4, 7.0]
     text = tuple(tuple(repr(float(x)) + "7" for x in row) for row in P)

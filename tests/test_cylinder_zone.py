@@ -14,7 +14,8 @@ import pytest
 
 import reference
 from reference import InvalidInputError, Verdict, verify
-from reference.verifier.cylinder import covers_faces, stereo_direction, cell_angle, cell_corners
+from reference.verifier.cylinder_cells import (covers_faces, stereo_direction, cell_angle,
+                                               cell_corners)
 from fractions import Fraction
 
 

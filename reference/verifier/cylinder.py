@@ -18,6 +18,8 @@ every direction has a largest component, and scaled to make it ``+1`` the other 
 of one face; the cells must cover the three faces (checked exactly on the quadtree).  Each
 cell names a rational unit direction ``u0`` (the inverse stereographic image of exact ``X,
 Y``: ``(2X, 2Y, 1 - X^2 - Y^2) / (1 + X^2 + Y^2)``) and a subset ``S`` of the points.
+The cells' geometry below (directions, frames, angles, projections, the cover of the faces)
+is computed in :mod:`reference.verifier.cylinder_cells`.
 
 *Angle.*  The cone ``{v : u0.v >= cos(d) |v|}`` is convex; if the four corner vectors of
 the square have ``sigma u0.c >= cos(d) |c|`` for one sign ``sigma``, every direction of the
@@ -62,11 +64,14 @@ import numpy as np
 
 from reference._errors import CertificateFormatError
 from reference.exact.interval import Interval
-from reference.exact.numbers import (float_down, float_up, MAX_COORDINATE, sqrt_bounds, TINY,
-                                    U)
+from reference.exact.numbers import float_down, float_up, MAX_COORDINATE, TINY, U
 from reference.exact.points import PointSet
 from reference.verifier.certificate import (Certificate, register_verifier, Verdict,
                                             Verification)
+from reference.verifier.cylinder_cells import (_float_up, _up, _up_square, cell_coordinates,
+                                               covers_faces, project_cell)
+# re-exported: tests/test_cone_lp.py imports it from here
+from reference.verifier.cylinder_cells import stereo_direction  # noqa: F401
 from reference.verifier.cylinder_lp import lp_cell_lower, read_lp
 from reference.verifier.circle import (closing_target, distinct_indices, gap_closed,
                                        mec_exact_lower, mzc_lower_bound, slack_of)
@@ -107,95 +112,7 @@ MC_BUDGET = 50_000
 MAX_EXACT_EXTREMES = 20_000
 
 
-# ------------------------------------------------------------------ directions and cells
-
-def stereo_direction(X: Fraction, Y: Fraction) -> tuple[Fraction, Fraction, Fraction]:
-    """The rational unit vector ``(2X, 2Y, 1 - X^2 - Y^2) / (1 + X^2 + Y^2)``.
-
-    Examples
-    --------
-    >>> from fractions import Fraction as F
-    >>> stereo_direction(F(1, 2), F(0))
-    (Fraction(4, 5), Fraction(0, 1), Fraction(3, 5))
-    """
-    q = 1 + X * X + Y * Y
-    return (2 * X / q, 2 * Y / q, (1 - X * X - Y * Y) / q)
-
-
-def householder_frame(u):
-    """Rational orthonormal ``e1, e2`` perpendicular to the rational unit vector ``u``.
-
-    The reflection ``H = I - 2 w w^T / w.w`` with ``w = u + e_z`` (``u_z > -1`` for every
-    stereographic image) is orthogonal and rational and maps ``e_z`` to ``-u``; ``e1 =
-    H e_x``, ``e2 = H e_y``.
-
-    Examples
-    --------
-    >>> from fractions import Fraction as F
-    >>> e1, e2 = householder_frame((F(4, 5), F(0), F(3, 5)))
-    >>> e1, e2
-    ((Fraction(3, 5), Fraction(0, 1), Fraction(-4, 5)), (Fraction(0, 1), Fraction(1, 1), Fraction(0, 1)))
-    >>> [sum(a * b for a, b in zip(p, q)) for p, q in ((e1, e2), (e1, (F(4, 5), 0, F(3, 5))))]
-    [Fraction(0, 1), Fraction(0, 1)]
-    """
-    w = (u[0], u[1], u[2] + 1)
-    ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2]
-    if ww == 0:
-        raise CertificateFormatError("cell direction must not be -e_z")
-    e1 = tuple((1 if k == 0 else 0) - 2 * w[0] * w[k] / ww for k in range(3))
-    e2 = tuple((1 if k == 1 else 0) - 2 * w[1] * w[k] / ww for k in range(3))
-    return e1, e2
-
-
-def cell_corners(face: int, level: int, i: int, j: int):
-    """The four corner vectors of cell ``(face, level, i, j)``: ``+1`` at position
-    ``face``, the square's coordinates ``(s, t)`` in the other two."""
-    side = Fraction(2, 1 << level)
-    out = []
-    for s in (-1 + i * side, -1 + (i + 1) * side):
-        for t in (-1 + j * side, -1 + (j + 1) * side):
-            v = [s, t]
-            v.insert(face, Fraction(1))
-            out.append(tuple(v))
-    return out
-
-
-def cell_angle(u, corners):
-    """Rational ``(sin_hi, omc_hi)`` with ``sin(d) <= sin_hi``, ``1 - cos(d) <= omc_hi``,
-    ``d`` the largest angle between the line of ``u`` (unit) and a direction of the cell;
-    ``None`` when a corner is at 90 degrees or more (see the module docstring)."""
-    dots = [sum(a * b for a, b in zip(u, c)) for c in corners]
-    if not (all(d > 0 for d in dots) or all(d < 0 for d in dots)):
-        return None
-    cos_lo = min(abs(d) / sqrt_bounds(sum(x * x for x in c))[1] for d, c in zip(dots, corners))
-    cos_lo = min(cos_lo, Fraction(1))
-    sin_hi = sqrt_bounds(1 - cos_lo * cos_lo)[1]
-    return sin_hi, 1 - cos_lo
-
-
-def covers_faces(cells) -> str | None:
-    """``None`` when the dyadic squares ``(face, level, i, j)`` cover all three faces,
-    else the first uncovered square (exact: a square is covered iff it is listed or its
-    four children are covered)."""
-    leaves = set(cells)
-    inner = set()
-    for f, k, i, j in leaves:
-        while k > 0:
-            k, i, j = k - 1, i >> 1, j >> 1
-            if (f, k, i, j) in inner:
-                break
-            inner.add((f, k, i, j))
-    stack = [(f, 0, 0, 0) for f in range(3)]
-    while stack:
-        node = stack.pop()
-        if node in leaves:
-            continue
-        if node not in inner:
-            return "face {} level {} square ({}, {})".format(*node)
-        f, k, i, j = node
-        stack.extend((f, k + 1, 2 * i + a, 2 * j + b) for a in (0, 1) for b in (0, 1))
-    return None
-
+# ------------------------------------------------ reading cells (geometry: cylinder_cells)
 
 def read_cell(c, n: int, mc: bool = False):
     """``(face, level, i, j, X, Y, subset, lp)`` from a witness cell ``[face, level, i, j, X,
@@ -215,117 +132,6 @@ def read_cell(c, n: int, mc: bool = False):
     sub = check_indices(c[6], n, "cell subset", limit=4 * MAX_CELL_SUBSET)
     lp = read_lp(c[7], len(sub), mc) if len(c) == 8 else None
     return f, k, i, j, X, Y, sub, lp
-
-
-def integer_frame(X: Fraction, Y: Fraction):
-    """The direction and Householder frame of :func:`stereo_direction` and
-    :func:`householder_frame` over one integer denominator: ``(U, E1, E2, q)`` with integer
-    vectors and ``u = U / q``, ``e1 = E1 / q``, ``e2 = E2 / q``.
-
-    With ``X = a / d``, ``Y = b / d`` (``d > 0``) and ``q = a^2 + b^2 + d^2``: ``u = (2ad, 2bd,
-    d^2 - a^2 - b^2) / q``; the reflection vector ``u + e_z = (2d / q) (a, b, d)``, and a
-    Householder reflection does not change when its vector is scaled, so with ``w = (a, b,
-    d)``, ``w.w = q``: ``e1 = e_x - 2 a w / q``, ``e2 = e_y - 2 b w / q``.  The same rationals
-    as the two functions (exact arithmetic), a few integer products instead of some forty
-    rational operations.
-
-    Examples
-    --------
-    >>> integer_frame(Fraction(1, 2), Fraction(0))
-    ((4, 0, 3), (3, 0, -4), (0, 5, 0), 5)
-    >>> u = stereo_direction(Fraction(1, 3), Fraction(-2, 7))
-    >>> U, E1, E2, q = integer_frame(Fraction(1, 3), Fraction(-2, 7))
-    >>> tuple(Fraction(t, q) for t in U) == u
-    True
-    >>> (tuple(Fraction(t, q) for t in E1), tuple(Fraction(t, q) for t in E2)) == householder_frame(u)
-    True
-    """
-    d = math.lcm(X.denominator, Y.denominator)
-    a, b = X.numerator * (d // X.denominator), Y.numerator * (d // Y.denominator)
-    q = a * a + b * b + d * d
-    U = (2 * a * d, 2 * b * d, d * d - a * a - b * b)
-    E1 = (q - 2 * a * a, -2 * a * b, -2 * a * d)
-    E2 = (-2 * a * b, q - 2 * b * b, -2 * b * d)
-    return U, E1, E2, q
-
-
-def cell_coordinates(ps: PointSet, cell, o):
-    """The cell's subset in the frame ``(e1, e2, u0)`` of its direction about ``o``, exactly:
-    ``([(x, y, z)], sin_hi, omc_hi)`` with :func:`cell_angle`'s bounds; ``None`` when the
-    cell is too wide for its direction.  The frame is :func:`householder_frame` of
-    :func:`stereo_direction`, computed over one integer denominator
-    (:func:`integer_frame`), each point's offset from ``o`` over one denominator too: the
-    same rationals, one normalisation per coordinate.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> ps = PointSet(np.array([[0.0, 0.0, 2.0], [1.0, 0.0, 0.0]]))
-    >>> pts, s, c = cell_coordinates(ps, (2, 3, 4, 4, Fraction(0), Fraction(0), [0, 1]),
-    ...                              [Fraction(0)] * 3)
-    >>> pts[0][2], abs(pts[1][0]) + abs(pts[1][1]), 0 < s < 1
-    (Fraction(2, 1), Fraction(1, 1), True)
-    """
-    f, k, i, j, X, Y, sub = cell[:7]
-    X, Y = Fraction(X), Fraction(Y)
-    u = stereo_direction(X, Y)
-    ang = cell_angle(u, cell_corners(f, k, i, j))
-    if ang is None:
-        return None
-    U, E1, E2, q = integer_frame(X, Y)
-    o = [Fraction(t) for t in o]
-    out = []
-    for idx in sub:
-        P = ps.exact(idx)
-        D = math.lcm(*(t.denominator for t in P), *(t.denominator for t in o))
-        R = [P[m].numerator * (D // P[m].denominator) - o[m].numerator * (D // o[m].denominator)
-             for m in range(3)]
-        Dq = D * q
-        out.append(tuple(Fraction(R[0] * e[0] + R[1] * e[1] + R[2] * e[2], Dq)
-                         for e in (E1, E2, U)))
-    return out, ang[0], ang[1]
-
-
-def project_cell(ps: PointSet, cell, o):
-    """The cell's subset projected along its direction, exactly, and the displacement bound.
-
-    Returns ``(xy, eps)``: exact coordinates ``((p - o).e1, (p - o).e2)`` of each point of
-    the subset, and a rational ``eps >= max_i (|z_i| sin(d) + |w_i| (1 - cos(d)))`` (module
-    docstring); ``None`` when the cell is too wide for its direction.  ``eps`` is computed
-    in floats rounded upwards: every operand an upper bound (one step above the correctly
-    rounded ``float`` of a rational), every operation ``+ * sqrt`` of nonnegative numbers
-    (increasing in each operand) followed by one step up, which bounds its exact result;
-    an overflow gives ``inf`` (no bound).
-    """
-    got = cell_coordinates(ps, cell, o)
-    if got is None:
-        return None
-    pts, sin_hi, omc_hi = got
-    s_hi, m_hi = _float_up(sin_hi), _float_up(omc_hi)
-    xy, eps = [], 0.0
-    for x, y, z in pts:
-        xy.append((x, y))
-        w = _up(math.sqrt(_up(_up_square(_float_up(abs(x))) + _up_square(_float_up(abs(y))))))
-        e = _up(_up(_float_up(abs(z)) * s_hi) + (_up(w * m_hi) if omc_hi else 0.0))
-        eps = max(eps, e)
-    return xy, Fraction(eps)
-
-
-def _up(t: float) -> float:
-    """A float ``>= `` the exact result of the one round-to-nearest operation that gave
-    the float ``t`` (the next float up: the exact value is within half a step)."""
-    return math.nextafter(t, math.inf)
-
-
-def _up_square(t: float) -> float:
-    """A float ``>= t^2`` (one IEEE multiplication, then one step up; not ``t ** 2``,
-    whose ``pow`` need not be correctly rounded)."""
-    return math.nextafter(t * t, math.inf)
-
-
-def _float_up(q: Fraction) -> float:
-    """A float ``>= q`` (``float`` of a rational is correctly rounded, so one step up)."""
-    return math.nextafter(float(q), math.inf)
 
 
 def lp_lower(ps: PointSet, cell, o, V: float, mc: bool) -> float:

@@ -89,9 +89,9 @@ from reference.verifier.certificate import (Certificate, register_verifier, Verd
                                             Verification)
 from reference.verifier.circle import gap_closed, slack_of
 from reference.verifier.circle_geometry import candidate_centres, mzc_candidate_ids
-from reference.verifier.cylinder import (_axis_extremes_of_claim, _contacts,
-                                         cell_coordinates, covers_faces, householder_frame,
-                                         MAX_CELLS, read_cell, stereo_direction)
+from reference.verifier.cylinder import _axis_extremes_of_claim, _contacts, MAX_CELLS, read_cell
+from reference.verifier.cylinder_cells import (cell_coordinates, covers_faces, householder_frame,
+                                               stereo_direction)
 from reference.verifier.cylinder_mi_lp import mi_lp_upper, read_mi_lp
 from reference.verifier.flat_claims import check_indices, claim_field, claim_number
 

@@ -13,7 +13,7 @@ import math
 from reference._errors import CertificateFormatError
 from reference.exact.numbers import float_down, float_up, sqrt_bounds
 from reference.exact.points import PointSet
-from reference.verifier.cylinder import cell_coordinates, householder_frame, stereo_direction
+from reference.verifier.cylinder_cells import cell_coordinates, householder_frame, stereo_direction
 from reference.verifier.cylinder_lp import SQRT2_HI
 from reference.verifier.flat_claims import claim_number
 

@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from reference.exact.numbers import float_up
-from reference.verifier.cylinder import cell_coordinates
+from reference.verifier.cylinder_cells import cell_coordinates
 from reference.verifier.cylinder_lp import FACES, lp_cell_lower, MAX_TILT, read_lp
 
 
