@@ -43,11 +43,13 @@ THIRD_PARTY = frozenset({"numpy", "numba"})
 def trusted_files() -> list[Path]:
     """The trusted base's files, in reading order for an audit (docs/architecture.md)."""
     order = ["_errors.py", "exact/numbers.py", "exact/points.py", "exact/interval.py",
-             "exact/passes.py", "verifier/certificate.py", "verifier/circle_geometry.py",
+             "exact/passes.py", "verifier/certificate.py", "verifier/circle_radial.py",
+             "verifier/circle_geometry.py",
              "verifier/circle.py", "verifier/circle_mic.py", "verifier/flat_claims.py",
              "verifier/flat_geometry.py", "verifier/flat.py", "verifier/line3.py",
              "exact/__init__.py", "verifier/__init__.py",
-             "verifier/sphere_geometry.py", "verifier/sphere.py", "verifier/cylinder.py",
+             "verifier/sphere_geometry.py", "verifier/sphere.py", "verifier/cylinder_cells.py",
+             "verifier/cylinder.py",
              "exact/_kernels.py", "verifier/cylinder_lp.py", "verifier/cone.py",
              "verifier/cone_cells.py", "verifier/cylinder_mi_lp.py",
              "verifier/cylinder_mi.py", "verifier/cone_lp.py"]

@@ -10,12 +10,13 @@ bounded) and each other: no scipy, no solver, nothing from :mod:`reference.solve
   :func:`verify` and the registry of kinds;
 * :mod:`reference.verifier.circle` (``circle.MZC``, ``circle.MCC``) and
   :mod:`reference.verifier.circle_mic` (``circle.MIC``), on the exact kernels of
-  :mod:`reference.verifier.circle_geometry`;
+  :mod:`reference.verifier.circle_geometry` and :mod:`reference.verifier.circle_radial`;
 * :mod:`reference.verifier.flat` (``line.MZ``, ``line.MZ.fixed``, ``plane.MZ``,
   ``plane.MZ.fixed``), on :mod:`reference.verifier.flat_claims` and
   :mod:`reference.verifier.flat_geometry`;
 * :mod:`reference.verifier.line3`: ``line3.MZ`` (a bracket on 3-D straightness);
-* :mod:`reference.verifier.cylinder`: ``cylinder.MZ``, ``cylinder.MC`` (brackets), and
+* :mod:`reference.verifier.cylinder`: ``cylinder.MZ``, ``cylinder.MC`` (brackets, on the
+  cells of :mod:`reference.verifier.cylinder_cells`), and
   :mod:`reference.verifier.cylinder_mi`: ``cylinder.MI`` (a bracket);
 * :mod:`reference.verifier.cone`: ``cone.MZ`` (a bracket on conicity);
 * :mod:`reference.verifier.sphere` (``sphere.MZ``, ``sphere.MC``, ``sphere.MI``), on the
