@@ -335,6 +335,8 @@ def _mutate_cells(cells, rng, n):
         c[6] = list(range(n))[:12]
     else:
         c[:4] = [c[0], 0, 0, 0]                              # the whole face, same direction
+    if how in (3, 4) and len(c) == 8:  # an MI LP part's weights are per subset point:
+        del c[7]                        # a new subset keeps the cell well formed without it
     return cells
 
 
