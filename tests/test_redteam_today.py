@@ -46,12 +46,8 @@ from reference.exact.interval import Interval
 from reference.exact.numbers import sqrt_bounds
 from reference.solvers.cone._cells import float_frame
 from reference.verifier import cone_cells as vc, cone_lp
-try:  # the cell geometry moves from cylinder.py to cylinder_cells.py (the 600-line rule)
-    from reference.verifier.cylinder_cells import (cell_coordinates, householder_frame,
-                                                   integer_frame, stereo_direction)
-except ImportError:
-    from reference.verifier.cylinder import (cell_coordinates, householder_frame,
-                                             integer_frame, stereo_direction)
+from reference.verifier.cylinder_cells import (cell_coordinates, householder_frame,
+                                               integer_frame, stereo_direction)
 from test_cone_mz import _cell_data, two_cones, widths
 
 MAX = sys.float_info.max
