@@ -159,7 +159,7 @@ def parse_fast(data: bytes, *, ds: bool, path: str | None = None):
     got = _scan(data, body, sep)
     if got is None:
         return None
-    starts, exponent, empty = got
+    starts, exponent, empty, digits, decade = got
     n = starts.shape[0]
     psha = _background(_points_sha256, data, body, n, ncols, sep, empty)
     values = _floats(data, body, n, ncols, sep)
@@ -172,6 +172,8 @@ def parse_fast(data: bytes, *, ds: bool, path: str | None = None):
     else:
         rows = DecimalRows(starts, ncols, sep.encode(), data=data, points_sha256=psha,
                            exponent=exponent)
+    # for the reading resolution (tolerance.report._rounding.reading_resolution)
+    rows.digits, rows.decade = digits, decade
     if ncols == 3:  # a constant column may be dropped (dim=2): its facts, while the bytes are here
         for j in range(3):
             if values[0, j] == values[:, j].min() == values[:, j].max():
@@ -187,6 +189,7 @@ def _scan(data: bytes, body: int, sep: str):
     # 4 bytes an offset when they fit (a 1e6-row file: 4 MB less than int64)
     offset = np.int32 if len(data) < 2**31 else np.int64
     max_frac = 0
+    digits, decade = 0, None  # the most significant digits of a cell, the largest decade
     empty = False
     pos = body
     while pos < len(data):
@@ -219,11 +222,14 @@ def _scan(data: bytes, body: int, sep: str):
         blanks = (data.find(b"\r", pos, stop) >= 0 or data.find(b" ", pos, stop) >= 0
                   or data.find(b"\t", pos, stop) >= 0)
         max_frac = max(max_frac, _max_fraction_digits(a, ord(sep), blanks))
+        d, top = _digit_facts(a)
+        digits = max(digits, d)
+        decade = top if decade is None or (top is not None and top > decade) else decade
         pos = stop
     starts = np.concatenate(starts) if starts else np.zeros(0, dtype=offset)
     if starts.shape[0] == 0:
         return None
-    return starts, -max_frac, empty
+    return starts, -max_frac, empty, digits, decade if decade is not None else 0
 
 
 def _digests(data: bytes) -> bytes:
@@ -252,6 +258,33 @@ def _background(fn, *args):
             raise box["error"]
         return box["value"]
     return join
+
+
+def _digit_facts(a):
+    """``(digits, decade)`` of the plain decimal cells in the bytes ``a`` (whole lines): the
+    most significant digits of a cell (from its first nonzero digit to its end, the point
+    not counted) and the largest decade ``L`` (``10**L <= |x|``) of a nonzero cell
+    (``None``: no nonzero cell)."""
+    nz = np.flatnonzero((a >= 49) & (a <= 57))
+    if not nz.size:
+        return 0, None
+    # a cell ends at a byte that is not a digit, a point or a sign
+    ends = np.append(np.flatnonzero(((a < 48) | (a > 57)) & (a != 46) & (a != 43)
+                                    & (a != 45)), a.shape[0])
+    cell = np.searchsorted(ends, nz)
+    keep = np.concatenate(([True], cell[1:] != cell[:-1]))
+    first, cell = nz[keep], cell[keep]  # each nonzero cell's first nonzero digit
+    end = ends[cell]
+    start = np.where(cell > 0, ends[np.maximum(cell - 1, 0)], -1)  # the byte before the cell
+    dots = np.append(np.flatnonzero(a == 46), a.shape[0])
+    k = np.searchsorted(dots, first)
+    after = dots[k] < end  # the cell's point lies after its first nonzero digit
+    before = dots[np.maximum(k - 1, 0)]
+    before_in = (k > 0) & (before > start) & ~after  # "0.00123": the point before it
+    digits = end - first - after
+    # 12.5: 1 (integer digits - 1); 0.00123: -3 (the point minus the first nonzero)
+    decade = np.where(before_in, before - first, np.where(after, dots[k], end) - first - 1)
+    return int(digits.max()), int(decade.max())
 
 
 def _max_fraction_digits(a, sep: int, blanks: bool) -> int:

@@ -79,6 +79,9 @@ class DecimalRows(Sequence):
         self._cols = tuple(cols) if cols is not None else None
         self.points_sha256 = points_sha256
         self.exponent = exponent
+        # the most significant digits of a cell and the largest decade of a nonzero cell
+        # (set by the reader; tolerance.report._rounding.reading_resolution)
+        self.digits = self.decade = None
         self._blocks = OrderedDict()
         self._lock = threading.Lock()
         # column -> (its cells all the same text, points_sha256 and exponent without it)
@@ -197,6 +200,8 @@ class DecimalRows(Sequence):
                           cols=tuple(base[j] for j in cols),
                           points_sha256=facts[1] if facts else None,
                           exponent=facts[2] if facts else None)
+        if facts:  # the whole file's digits: at least those of the kept columns
+            new.digits, new.decade = self.digits, self.decade
         new._blocks, new._lock = self._blocks, self._lock
         return new
 

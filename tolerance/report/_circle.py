@@ -19,7 +19,8 @@ from reference import Verdict
 
 from ._decision import DECISION_REFERENCES, Decision, decide, unit_factor, _unit
 from ._meta import check_meta
-from ._rounding import decimals_for_resolution, decimals_for_uncertainty, round_half_even
+from ._rounding import decimals_for_resolution, decimals_for_uncertainty, reading_resolution, \
+    round_half_even
 
 __all__ = ["CircleReport", "ReferenceEntry", "circle_report", "describe_input",
            "REFERENCES", "ISO_12181_1", "REPORT_SCHEMA", "looks_polar", "arc_degrees",
@@ -566,7 +567,8 @@ def describe_input(points) -> dict[str, Any]:
         ``source``, ``input_sha256`` (the file's bytes, else :meth:`PointSet.sha256`),
         ``n_points``, ``notes``, ``points_sha256``, ``format``, ``exact_input``,
         ``dropped_column``, ``projection`` and ``resolution`` (the finest decimal place
-        of decimal text, ``None`` for binary floats).
+        of readings, ``None`` for binary floats and for floats written at full precision:
+        :func:`~tolerance.report._rounding.reading_resolution`).
 
     Examples
     --------
@@ -595,36 +597,9 @@ def describe_input(points) -> dict[str, Any]:
 
 
 def _resolution(text) -> str | None:
-    """The finest decimal place in the text, as a decimal string (``"0.001"``): the
-    smallest exponent of a cell read as a :class:`~decimal.Decimal` (``"1.250"`` -3,
-    ``"7"`` 0, ``"2e-5"`` -5).  Rows read from a large file carry it (``text.exponent``,
-    found on the bytes by :func:`tolerance.read_points`); otherwise a plain decimal's
-    exponent is minus its digits after the point and only other cells are read as Decimal.
-    """
-    if text is None:
-        return None
-    exp = getattr(text, "exponent", None)
-    if exp is not None:
-        return format(Decimal(1).scaleb(exp), "f")
-    import re
-
-    plain = re.compile(r"[+-]?(?:[0-9]+(?:\.([0-9]*))?|\.([0-9]+))\Z").match
-    frac = -1  # most digits after the point among plain decimals (-1: no plain cell)
-    for row in text:
-        for cell in row:
-            m = plain(cell)
-            if m is not None:
-                frac = max(frac, len(m.group(1) or m.group(2) or ""))
-                continue
-            try:
-                e = Decimal(cell).as_tuple().exponent
-            except ArithmeticError:
-                continue
-            if isinstance(e, int):
-                exp = e if exp is None else min(exp, e)
-    if frac >= 0:
-        exp = -frac if exp is None else min(exp, -frac)
-    return None if exp is None else format(Decimal(1).scaleb(exp), "f")
+    """The input's reading resolution (:func:`~tolerance.report._rounding.reading_resolution`:
+    the finest decimal place of readings; ``None`` for floats written at full precision)."""
+    return reading_resolution(text)
 
 
 def circle_report(results: Mapping[str, Any], *, points=None, source: str | None = None,

@@ -10,7 +10,15 @@ from decimal import ROUND_HALF_EVEN, Context, Decimal
 from fractions import Fraction
 
 __all__ = ["decimals_for_uncertainty", "decimals_for_resolution", "round_half_even",
-           "fixed_point"]
+           "fixed_point", "reading_resolution", "FULL_PRECISION_DIGITS", "RESIDUE_DECADES"]
+
+#: a number written with this many significant digits or more is a float printed at full
+#: precision (``repr`` gives 15 to 17), not a reading: its file has no reading resolution
+FULL_PRECISION_DIGITS = 15
+#: an e-notation cell at least this many decades below the file's largest magnitude (or an
+#: e-notation zero) is a computed zero's float residue (``6.123233995736766e-16`` beside
+#: ``10.0``): it neither sets the resolution nor makes a file of readings binary
+RESIDUE_DECADES = 9
 
 _ROUNDING_RULE = ("decimal input: to its resolution (GUM JCGM 100:2008, F.2.2.1), coarser if "
                   "the proved numerical uncertainty u is; binary input: the second "
@@ -97,6 +105,89 @@ def decimals_for_resolution(resolution, factor=1) -> int:
     if not q > 0:
         raise ValueError(f"resolution must be positive; got {resolution!r}")
     return -_decade(q)
+
+
+def reading_resolution(text) -> str | None:
+    """The reading resolution of decimal text (``"0.001"``), or ``None`` when the numbers
+    are floats written at full precision (binary input: no reading resolution).
+
+    A reading says nothing below its resolution (GUM JCGM 100:2008, F.2.2.1); a file of
+    readings shows it as the finest decimal place of its cells (``"1.250"``: 0.001).  A
+    file of shortest-repr float64 values (``9.921730163534795``) has no such place: its
+    last digits are the binary value's, so its lengths are rounded by the proved
+    numerical uncertainty like any binary input.  The rule, over every cell of every
+    column:
+
+    * an e-notation cell that is zero or at least :data:`RESIDUE_DECADES` decades below
+      the largest magnitude of the file is a float's residue of a computed zero
+      (``6.123233995736766e-16`` beside ``10.0``): left out of the rule;
+    * any other cell with :data:`FULL_PRECISION_DIGITS` significant digits or more makes
+      the text binary (``None``);
+    * else the resolution is ``10**e``, ``e`` the smallest decimal exponent of the cells
+      kept (``"7"``: 0, ``"2e-5"``: -5), unless it is finer than the float spacing of
+      the largest magnitude's decade (``math.ulp(10.0**(L+1))``, ``10**L`` the decade of
+      the largest magnitude): a resolution that float64 cannot show is none (``None``).
+
+    Rows read from a large file by :func:`tolerance.read_points` carry the facts found on
+    the bytes (plain decimals: no e-notation): ``text.exponent``, ``text.digits`` (the
+    most significant digits of a cell) and ``text.decade`` (``L``).
+
+    Parameters
+    ----------
+    text : sequence of sequences of str, or None
+        The cells (:attr:`reference.PointSet.text`); ``None`` (binary input) gives ``None``.
+
+    Returns
+    -------
+    str or None
+
+    Examples
+    --------
+    >>> reading_resolution([("1.250", "7"), ("-0.5", "2")])
+    '0.001'
+    >>> reading_resolution([("10.0", "0.0"), ("9.921730163534795", "1.2534060046693538")])
+    >>> reading_resolution([("10.0012", "6.123233995736766e-16"), ("-0.0007", "9.9981")])
+    '0.0001'
+    >>> reading_resolution([("1e+20", "3"), ("0.5", "0")]) is None  # 0.1 < float spacing
+    True
+    >>> print(reading_resolution(None))
+    None
+    """
+    if text is None:
+        return None
+    exp = getattr(text, "exponent", None)
+    digits, decade = getattr(text, "digits", None), getattr(text, "decade", None)
+    if exp is not None and digits is not None and decade is not None:
+        return _checked_place(exp, decade, digits)  # found on the bytes (tolerance.io._fast)
+    cells = []  # (sign-free digits, exponent, e-notation) of every finite decimal cell
+    for row in text:
+        for cell in row:
+            try:
+                t = Decimal(cell).as_tuple()
+            except ArithmeticError:
+                continue
+            if isinstance(t.exponent, int):
+                digits = len(t.digits) if any(t.digits) else 0
+                cells.append((digits, t.exponent, "e" in cell or "E" in cell))
+    decades = [e + d - 1 for d, e, _ in cells if d]
+    if not cells:
+        return None
+    top = max(decades) if decades else None
+    kept = [(d, e) for d, e, sci in cells
+            if not (sci and top is not None and (d == 0 or e + d - 1 <= top - RESIDUE_DECADES))]
+    return _checked_place(min(e for _, e in kept), top if top is not None else 0,
+                          max(d for d, _ in kept))
+
+
+def _checked_place(exp: int, decade: int, digits: int) -> str | None:
+    """``10**exp`` as a decimal string, or ``None`` for full-precision digits or a place
+    finer than the float spacing below ``10**(decade+1)``."""
+    if digits >= FULL_PRECISION_DIGITS:
+        return None
+    res = Fraction(10) ** exp
+    if decade + 1 < 308 and res < Fraction(math.ulp(float(Fraction(10) ** (decade + 1)))):
+        return None
+    return format(Decimal(1).scaleb(exp), "f")
 
 
 def _decade(q: Fraction) -> int:

@@ -65,9 +65,18 @@ def rounding_sentence(report: CircleReport) -> str:
                 f"{u_text} would allow as many decimals or more)" + tail)
     why = (f"{u_text}, coarser than the input's resolution {report.resolution} "
            f"{report.units}" if report.resolution is not None else
-           f"{u_text} (binary input: no reading resolution is known)")
+           f"{u_text} ({_no_resolution(report)})")
     return (f"lengths rounded to {report.decimals} decimals{form}, the second significant "
             f"digit of {why} (GUM JCGM 100:2008, 7.2.6)" + tail)
+
+
+def _no_resolution(report: CircleReport) -> str:
+    """Why no reading resolution rounds the lengths: binary input, or decimal text of floats
+    written at full precision (:func:`~tolerance.report._rounding.reading_resolution`)."""
+    if report.exact_input == "decimal text":
+        return ("decimal text of floats written at full precision, 15 or more significant "
+                "digits: binary values, no reading resolution")
+    return "binary input: no reading resolution is known"
 
 
 def warning_lines(report: CircleReport) -> list[str]:
