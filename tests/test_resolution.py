@@ -117,6 +117,9 @@ def _never_finer_than_float_spacing(rows, res):
     "0.00123,12.5\n+.5,7.25\n-0,0.000\n",
     "123456789012.5,0.00001\n1,2\n",  # 0.00001 < ulp(1.2e11): binary
     "0.5,0.25\n0.125,0.0625\n",
+    "-0.000012345678,1\n0.5,-0.000000000001\n",  # long cells, few digits: readings
+    "2,3\n123456789012345,1\n",  # 15 digits: binary
+    "9999.99999,0.001\n1000,0\n",
 ])
 def test_fast_path_agrees_with_the_cells(body):
     """The facts found on the bytes (large files) give the rule read from the cells."""
@@ -146,3 +149,10 @@ def test_large_repr_file_is_binary(tmp_path):
     assert len(short * 2) > 1 << 20
     assert tolerance.report.describe_input(tolerance.read_points(str(path)))["resolution"] \
         == "0.0001"
+
+
+def test_the_reader_stops_counting_at_the_same_threshold():
+    from tolerance.io import _fast
+    from tolerance.report import _rounding
+
+    assert _fast.FULL_PRECISION_DIGITS == _rounding.FULL_PRECISION_DIGITS

@@ -55,6 +55,9 @@ from ._text import _INTEGER, _NONFINITE, _cell_text, _is_number, _refuse_foreign
 
 __all__ = ["DecimalRows", "parse_fast", "MIN_BYTES"]
 
+#: tolerance.report._rounding.FULL_PRECISION_DIGITS (a cell with this many significant
+#: digits is a float at full precision; the count stops there)
+FULL_PRECISION_DIGITS = 15
 #: files smaller than this are read by ``_parse_text`` (importing pyarrow costs more)
 MIN_BYTES = 1 << 20
 # chunk of the vectorised passes over the body (bounded temporaries)
@@ -159,7 +162,7 @@ def parse_fast(data: bytes, *, ds: bool, path: str | None = None):
     got = _scan(data, body, sep)
     if got is None:
         return None
-    starts, exponent, empty, digits, decade = got
+    starts, exponent, empty, digits = got
     n = starts.shape[0]
     psha = _background(_points_sha256, data, body, n, ncols, sep, empty)
     values = _floats(data, body, n, ncols, sep)
@@ -173,7 +176,7 @@ def parse_fast(data: bytes, *, ds: bool, path: str | None = None):
         rows = DecimalRows(starts, ncols, sep.encode(), data=data, points_sha256=psha,
                            exponent=exponent)
     # for the reading resolution (tolerance.report._rounding.reading_resolution)
-    rows.digits, rows.decade = digits, decade
+    rows.digits, rows.decade = digits, _largest_decade(values)
     if ncols == 3:  # a constant column may be dropped (dim=2): its facts, while the bytes are here
         for j in range(3):
             if values[0, j] == values[:, j].min() == values[:, j].max():
@@ -189,7 +192,7 @@ def _scan(data: bytes, body: int, sep: str):
     # 4 bytes an offset when they fit (a 1e6-row file: 4 MB less than int64)
     offset = np.int32 if len(data) < 2**31 else np.int64
     max_frac = 0
-    digits, decade = 0, None  # the most significant digits of a cell, the largest decade
+    digits = 0  # significant digits of a cell: exact from 15 on, else a bound below 15
     empty = False
     pos = body
     while pos < len(data):
@@ -222,14 +225,19 @@ def _scan(data: bytes, body: int, sep: str):
         blanks = (data.find(b"\r", pos, stop) >= 0 or data.find(b" ", pos, stop) >= 0
                   or data.find(b"\t", pos, stop) >= 0)
         max_frac = max(max_frac, _max_fraction_digits(a, ord(sep), blanks))
-        d, top = _digit_facts(a)
-        digits = max(digits, d)
-        decade = top if decade is None or (top is not None and top > decade) else decade
+        if digits < FULL_PRECISION_DIGITS:  # once a cell has 15 digits the text is binary
+            longest = _longest_cell(a, ord(sep))
+            if longest >= FULL_PRECISION_DIGITS:  # the first lines usually settle it
+                head = data.rfind(b"\n", pos, min(stop, pos + (1 << 16))) + 1 - pos
+                longest = _significant_digits(a[:head]) if head > 0 else 0
+                if longest < FULL_PRECISION_DIGITS:
+                    longest = _significant_digits(a)
+            digits = max(digits, longest)
         pos = stop
     starts = np.concatenate(starts) if starts else np.zeros(0, dtype=offset)
     if starts.shape[0] == 0:
         return None
-    return starts, -max_frac, empty, digits, decade if decade is not None else 0
+    return starts, -max_frac, empty, digits
 
 
 def _digests(data: bytes) -> bytes:
@@ -260,31 +268,47 @@ def _background(fn, *args):
     return join
 
 
-def _digit_facts(a):
-    """``(digits, decade)`` of the plain decimal cells in the bytes ``a`` (whole lines): the
-    most significant digits of a cell (from its first nonzero digit to its end, the point
-    not counted) and the largest decade ``L`` (``10**L <= |x|``) of a nonzero cell
-    (``None``: no nonzero cell)."""
+def _longest_cell(a, sep: int) -> int:
+    """The most bytes between two separators or line feeds in ``a`` (whole lines): at least
+    the significant digits of every cell."""
+    cuts = np.flatnonzero((a == sep) | (a == 10))
+    if not cuts.size:
+        return int(a.shape[0])
+    gaps = np.diff(cuts) - 1
+    return int(max(cuts[0], a.shape[0] - 1 - cuts[-1], gaps.max() if gaps.size else 0))
+
+
+def _significant_digits(a) -> int:
+    """The most significant digits of a plain decimal cell in the bytes ``a`` (whole
+    lines): from the cell's first nonzero digit to its end, the point not counted."""
     nz = np.flatnonzero((a >= 49) & (a <= 57))
     if not nz.size:
-        return 0, None
+        return 0
     # a cell ends at a byte that is not a digit, a point or a sign
     ends = np.append(np.flatnonzero(((a < 48) | (a > 57)) & (a != 46) & (a != 43)
                                     & (a != 45)), a.shape[0])
     cell = np.searchsorted(ends, nz)
-    keep = np.concatenate(([True], cell[1:] != cell[:-1]))
-    first, cell = nz[keep], cell[keep]  # each nonzero cell's first nonzero digit
-    end = ends[cell]
-    start = np.where(cell > 0, ends[np.maximum(cell - 1, 0)], -1)  # the byte before the cell
+    first = nz[np.concatenate(([True], cell[1:] != cell[:-1]))]
+    end = ends[np.searchsorted(ends, first)]
     dots = np.append(np.flatnonzero(a == 46), a.shape[0])
-    k = np.searchsorted(dots, first)
-    after = dots[k] < end  # the cell's point lies after its first nonzero digit
-    before = dots[np.maximum(k - 1, 0)]
-    before_in = (k > 0) & (before > start) & ~after  # "0.00123": the point before it
-    digits = end - first - after
-    # 12.5: 1 (integer digits - 1); 0.00123: -3 (the point minus the first nonzero)
-    decade = np.where(before_in, before - first, np.where(after, dots[k], end) - first - 1)
-    return int(digits.max()), int(decade.max())
+    point_after = dots[np.searchsorted(dots, first)] < end
+    return int((end - first - point_after).max())
+
+
+def _largest_decade(values) -> int:
+    """The decade ``L`` (``10**L <= |x| < 10**(L+1)``) of the largest magnitude of the
+    values, 0 when all are zero; exact for the decimals of fewer than 15 significant
+    digits the values were read from (they round-trip through float64, so rounding keeps
+    them on their side of every power of ten)."""
+    top = float(np.abs(values).max()) if values.size else 0.0
+    if not top > 0:
+        return 0
+    k = int(np.floor(np.log10(top)))
+    while k > -400 and float(f"1e{k}") > top:
+        k -= 1
+    while float(f"1e{k + 1}") <= top:
+        k += 1
+    return k
 
 
 def _max_fraction_digits(a, sep: int, blanks: bool) -> int:

@@ -79,8 +79,9 @@ class DecimalRows(Sequence):
         self._cols = tuple(cols) if cols is not None else None
         self.points_sha256 = points_sha256
         self.exponent = exponent
-        # the most significant digits of a cell and the largest decade of a nonzero cell
-        # (set by the reader; tolerance.report._rounding.reading_resolution)
+        # the significant digits of the longest cell (exact from 15 on, else a bound below
+        # 15) and the largest magnitude's decade (set by the reader, tolerance.io._fast;
+        # tolerance.report._rounding.reading_resolution)
         self.digits = self.decade = None
         self._blocks = OrderedDict()
         self._lock = threading.Lock()

@@ -130,7 +130,7 @@ def reading_resolution(text) -> str | None:
 
     Rows read from a large file by :func:`tolerance.read_points` carry the facts found on
     the bytes (plain decimals: no e-notation): ``text.exponent``, ``text.digits`` (the
-    most significant digits of a cell) and ``text.decade`` (``L``).
+    most significant digits of a cell, or any bound below :data:`FULL_PRECISION_DIGITS`) and ``text.decade`` (``L``).
 
     Parameters
     ----------
