@@ -8,6 +8,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 
 import tolerance
 from tolerance.io._fast import parse_fast
@@ -156,3 +158,22 @@ def test_the_reader_stops_counting_at_the_same_threshold():
     from tolerance.report import _rounding
 
     assert _fast.FULL_PRECISION_DIGITS == _rounding.FULL_PRECISION_DIGITS
+
+
+_cell = st.builds(
+    lambda sign, whole, frac: sign + (whole or "0") + ("." + frac if frac else ""),
+    st.sampled_from(["", "-", "+"]),
+    st.text("0123456789", max_size=12), st.text("0123456789", max_size=12))
+
+
+@settings(max_examples=60)
+@given(st.lists(st.tuples(_cell, _cell), min_size=1, max_size=6))
+@example([("0.000000000000001", "1"), ("10", "1")])
+def test_fast_facts_agree_with_the_cells_on_random_decimals(rows):
+    """The byte facts of the large-file reader and the cell rule: the same answer, and
+    never a resolution finer than the float spacing of the largest value."""
+    body = "".join(f"{x},{y}\n" for x, y in rows)
+    got = parse_fast(body.encode(), ds=False)
+    assert got is not None
+    assert reading_resolution(got[2]) == reading_resolution(rows)
+    _never_finer_than_float_spacing(rows, reading_resolution(rows))
