@@ -158,7 +158,9 @@ class CircleReport:
     points_sha256, format, exact_input, dropped_column, projection
         As in the ``tolerance.circle/1`` JSON (see :func:`describe_input`).
     resolution : str or None
-        The finest decimal place in the input text (``"0.0001"``); ``None`` for binary input.
+        The input's reading resolution, the finest decimal place of readings
+        (``"0.0001"``); ``None`` for binary input, floats written at full precision
+        included (:func:`~tolerance.report._rounding.reading_resolution`).
     part : str or None
         Part or drawing identification (left blank for a hand entry when ``None``).
     date : str or None
