@@ -124,14 +124,9 @@ def float_number(x, what):
     ...     float_number("1.7976931348623159e308", "h")
     ... except CertificateFormatError as exc:
     ...     print(exc)
-    certificate h must be a number within the float range
+    certificate h must be a number within the float range; got '1.7976931348623159e308'
     """
-    q = claim_number(x, what)
-    try:
-        return Fraction(float(q))
-    except OverflowError:  # between the largest float and 2**1024
-        raise CertificateFormatError(f"certificate {what} must be a number within the float "
-                                     "range") from None
+    return Fraction(float(claim_number(x, what)))  # claim_number: at most the largest float
 
 
 def read_weights(obj, s, what):
