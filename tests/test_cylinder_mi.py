@@ -364,3 +364,31 @@ def test_property_brackets_are_proofs(seed, n):
     if hi is not None:
         for u in (axis, res.axis_direction, np.array([1.0, 0.2, -0.3])):
             assert mic_along(P, u) <= hi * (1 + 1e-12)
+
+
+@settings(max_examples=6)
+@given(st.integers(0, 10_000))
+@example(seed=0)
+def test_support_bounds_hold_the_exact_supports(seed):
+    """The verifier's region offsets (one 8 x n product, the antipodal eight from its
+    minima) are upper bounds of the exact supports ``max_i g_k . proj(p_i - C)``, computed
+    in rationals here without the verifier, and tight to ~1e-12 of the extent."""
+    from fractions import Fraction as F
+    from reference.exact.points import PointSet
+    from reference.verifier.cylinder_cells import householder_frame, stereo_direction
+    from reference.verifier.cylinder_mi import data_frame, G_DIRS, support_bounds
+    rng = np.random.default_rng(seed)
+    v = rng.normal(size=(30, 3)) * 10.0 ** rng.uniform(-3, 3) + rng.normal(size=3) * 1e3
+    ps = PointSet(v)
+    C = [F(float(t)) + F(1, 3) for t in v.mean(axis=0)]
+    D, base, _ = data_frame(ps, C)
+    e1, e2 = householder_frame(stereo_direction(F(int(rng.integers(-9, 9)), 7),
+                                                F(int(rng.integers(-9, 9)), 11)))
+    b = support_bounds(D, base, e1, e2)
+    rows = [[F(x) - c for x, c in zip(p, C)] for p in v.tolist()]
+    ext = float(np.ptp(v, axis=0).max())
+    for k, (gx, gy) in enumerate(G_DIRS.tolist()):
+        n = [F(gx) * a + F(gy) * c for a, c in zip(e1, e2)]
+        exact = max(sum(a * c for a, c in zip(n, r)) for r in rows)
+        assert F(b[k]) >= exact
+        assert float(F(b[k]) - exact) <= 1e-12 * (ext + float(max(abs(t) for t in C)))

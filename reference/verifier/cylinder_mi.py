@@ -179,11 +179,27 @@ def support_bounds(D, base: float, e1, e2):
     1.42``; so ``|(n~ - n).(p - C)| <= 12.9 u max |p - C|_j <= 1.7 base``), then one float
     pass ``max fl(n~ . D_i)`` plus ``1.01 (2 |n~|_1 + 2) base``, which covers ``|n~|_1 base``
     (:func:`data_frame`) and the rest since ``|n~|_1 >= 0.99``.
+
+    The pass is one ``8 x n`` product for the first eight directions: ``g_{k+8} = -g_k``
+    exactly, so ``n~_{k+8} = -n~_k`` (negation is exact, the same ``4.3 u`` bound) and
+    ``-fl(n~_k . D_i)`` is a float evaluation of ``n~_{k+8} . D_i`` with the same error
+    bound (the bound holds for any order of the three-term sum, and negating the computed
+    value changes no error); so ``top_{k+8} = -min_i fl(n~_k . D_i)``.  Two reductions of
+    one product instead of a 16-column product (9x less CPU at 1e5 points).
+
+    Examples
+    --------
+    >>> D = np.array([[1.0, 0, 0], [0, 2.0, 0], [-3.0, 0, 0]])
+    >>> b = support_bounds(D, 1e-15, [Fraction(1), 0, 0], [0, Fraction(1), 0])
+    >>> bool(b[0] >= 1.0 and b[8] >= 3.0 and b[4] >= 2.0), bool(b[0] - 1.0 < 1e-13)
+    (True, True)
     """
     E = np.array([[float(t) for t in e1], [float(t) for t in e2]])
-    N = G_DIRS @ E
+    N8 = G_DIRS[:8] @ E
+    N = np.vstack([N8, -N8])
     with np.errstate(over="ignore", invalid="ignore"):
-        top = (D @ N.T).max(axis=0)
+        X = N8 @ D.T
+        top = np.concatenate([X.max(axis=1), -X.min(axis=1)])
         err = 1.01 * (2 * np.abs(N).sum(axis=1) + 2) * base + TINY
         b = np.nextafter(top + err, np.inf)
     b[np.isnan(b)] = np.inf

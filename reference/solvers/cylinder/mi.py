@@ -186,20 +186,31 @@ class _Cells:
         self.rho = float(np.sqrt((self.D ** 2).sum(1)).max()) * (1 + 1e-12)
         self.star = _chart(np.asarray(o[1], float))
         self.contacts = list(contacts)
+        self._mean = self.D.mean(axis=0)
+
+    def _support(self, Px, Py):
+        """``max_i g_k . P_i`` for the 16 directions of :data:`G_DIRS` (an estimate: the
+        verifier computes its own bounds) from one ``8 x n`` product: the antipodal pairs
+        are exact negatives, so the last eight are the first eight's minima negated."""
+        X = G_DIRS[:8] @ np.vstack([Px, Py])
+        return np.concatenate([X.max(axis=1), -X.min(axis=1)])
 
     def evaluate(self, f, k, i, j, target):
         X, Y, u, sin_d = _cell_geometry(f, k, i, j, self.star)
         if not math.isfinite(sin_d):
             return math.inf, [f, k, i, j, X, Y, list(self.contacts[:MAX_MI_CELL_SUBSET])]
         e1, e2 = _uframe(u)
-        P = np.column_stack([self.D @ e1, self.D @ e2])
+        Px, Py = self.D @ e1, self.D @ e2
+        P = np.column_stack([Px, Py])
         self._w = self.D @ u
-        z, w = np.abs(self._w), np.hypot(P[:, 0], P[:, 1])
+        self._sup = self._support(Px, Py)
+        self._inner = np.array([self._mean @ e1, self._mean @ e2])
+        z, w = np.abs(self._w), np.hypot(Px, Py)
         omc = sin_d * sin_d
-        b = (P @ G_DIRS.T).max(axis=0) + self.rho * (sin_d + omc) * (1 + 1e-9)
+        b = self._sup + self.rho * (sin_d + omc) * (1 + 1e-9)
         b = b + 1e-12 * float(np.abs(b).max())
         # start: the contacts, the points nearest the axis' trace, a farthest-point sample
-        r0 = np.hypot(P[:, 0], P[:, 1])
+        r0 = w
         near4 = np.argpartition(r0, 3)[:4] if len(r0) > 4 else np.arange(len(r0))
         sub = list(dict.fromkeys(self.contacts + [int(t) for t in near4[np.argsort(r0[near4])]]))
         # the farthest-point sample runs on at most ~4096 points (all of them below that)
@@ -223,26 +234,28 @@ class _Cells:
                 best = (val, [f, k, i, j, X, Y, [int(t) for t in S]], at)
             if val <= target or at is None or len(sub) >= MAX_MI_CELL_SUBSET:
                 break
-            t = int(np.argmin(np.hypot(*(P - at).T)))
+            # the nearest point by squared distance on the contiguous columns (hypot on
+            # the (n, 2) array cost ~20x more)
+            t = int(np.argmin((Px - at[0]) ** 2 + (Py - at[1]) ** 2))
             if t in sub:
                 break
             sub.append(t)
         if best[0] > target and sin_d < LP_MAX_SIN and best[2] is not None:
-            lp = self._lp_cell(P, z, w, best[1], best[2], sin_d, target)
+            lp = self._lp_cell(P, Px, Py, best[1], best[2], sin_d, target)
             if lp is not None and lp[0] < best[0]:
                 return lp
         return best[:2]
 
-    def _lp_cell(self, P, z, w, cell, at, sin_d, target):
+    def _lp_cell(self, P, Px, Py, cell, at, sin_d, target):
         """The best LP cell over a few box sizes, ``(bound estimate, cell)``, or ``None``;
         the subset grows by exchange (the point nearest the LP's optimal axis joins)."""
         T = sin_d / math.sqrt(1 - sin_d * sin_d) * (1 + 1e-9)
         W = self._w  # signed axial coordinates along u0 (the verifier's w)
-        b = (P @ G_DIRS.T).max(axis=0) + self.rho * T * (1 + 1e-9)
+        b = self._sup + self.rho * T * (1 + 1e-9)
         b = b + 1e-12 * float(np.abs(b).max())
         best = None
         sub = list(cell[6])
-        inner_pt = P.mean(axis=0)
+        inner_pt = self._inner
         for mult in (1.0, 4.0):
             for _ in range(4):
                 S = np.array(sorted(set(sub)))
@@ -267,9 +280,10 @@ class _Cells:
                     best = (val, list(cell[:6]) + [[int(t) for t in S], lp])
                 if val <= target or len(sub) >= MAX_MI_CELL_SUBSET:
                     break
-                rho = np.hypot(*(P - cbar - dl - np.outer(W, tau)).T)
-                j = int(np.argmin(rho))
-                if j in sub or not rho[j] < inner:
+                rho2 = ((Px - (cbar[0] + dl[0]) - W * tau[0]) ** 2
+                        + (Py - (cbar[1] + dl[1]) - W * tau[1]) ** 2)
+                j = int(np.argmin(rho2))
+                if j in sub or not math.sqrt(rho2[j]) < inner:
                     break
                 sub.append(j)
             if best is not None and best[0] <= target:
