@@ -205,7 +205,9 @@ class _Cells:
         self._w = self.D @ u
         self._sup = self._support(Px, Py)
         self._inner = np.array([self._mean @ e1, self._mean @ e2])
-        z, w = np.abs(self._w), np.hypot(Px, Py)
+        z, w = np.abs(self._w), np.sqrt(Px * Px + Py * Py)
+        if not np.isfinite(w).all():  # squares beyond the float range
+            w = np.hypot(Px, Py)
         omc = sin_d * sin_d
         b = self._sup + self.rho * (sin_d + omc) * (1 + 1e-9)
         b = b + 1e-12 * float(np.abs(b).max())
@@ -236,7 +238,10 @@ class _Cells:
                 break
             # the nearest point by squared distance on the contiguous columns (hypot on
             # the (n, 2) array cost ~20x more)
-            t = int(np.argmin((Px - at[0]) ** 2 + (Py - at[1]) ** 2))
+            d2 = (Px - at[0]) ** 2 + (Py - at[1]) ** 2
+            t = int(np.argmin(d2))
+            if not math.isfinite(d2[t]):  # squares beyond the float range
+                t = int(np.argmin(np.hypot(Px - at[0], Py - at[1])))
             if t in sub:
                 break
             sub.append(t)
