@@ -7,6 +7,7 @@ trusted: the verifier re-derives every bound from the numbers these choose.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -23,6 +24,15 @@ def _uframe(u):
     return e1, e2
 
 
+@functools.lru_cache(maxsize=64)
+def _triples(s: int):
+    """The index triples ``i < j < k < s`` (rows in lexicographic order), cached."""
+    from itertools import combinations
+    T = np.array(list(combinations(range(s), 3)), dtype=np.intp).reshape(-1, 3)
+    T.flags.writeable = False
+    return T
+
+
 def _region_max(Q, b, box=None):
     """Float twin of :func:`reference.verifier.cylinder_mi.region_nearest_max`: the
     largest least distance from ``Q`` over the candidates in the polygon ``g.c <= b``
@@ -34,8 +44,7 @@ def _region_max(Q, b, box=None):
         offs = np.concatenate([offs, [box[1], -box[0], box[3], -box[2]]])
     cands = []
     if s >= 3:
-        from itertools import combinations
-        T = np.array(list(combinations(range(s), 3)))
+        T = _triples(s)
         A, B, Cc = Q[T[:, 0]], Q[T[:, 1]], Q[T[:, 2]]
         Bx, By = B[:, 0] - A[:, 0], B[:, 1] - A[:, 1]
         Cx, Cy = Cc[:, 0] - A[:, 0], Cc[:, 1] - A[:, 1]
@@ -67,7 +76,10 @@ def _region_max(Q, b, box=None):
                 & (X[:, 1] < box[3] - tol))]
     if not len(X):
         return math.inf, None
-    dist = np.sqrt(((X[:, None, :] - Q[None, :, :]) ** 2).sum(-1)).min(axis=1)
+    # the square root of the least square (sqrt is monotone and correctly rounded: the same
+    # floats as the least root), without the (m, s, 2) array
+    dist = np.sqrt(((X[:, 0, None] - Q[None, :, 0]) ** 2
+                    + (X[:, 1, None] - Q[None, :, 1]) ** 2).min(axis=1))
     k = int(np.argmax(dist))
     return float(dist[k]), X[k]
 
