@@ -20,7 +20,7 @@ import pytest
 import reference
 from reference.solvers.cone._cells import float_frame
 from reference.verifier import cone_cells as vc, cone_lp
-from reference.verifier.cylinder import cell_coordinates, stereo_direction
+from reference.verifier.cylinder_cells import cell_coordinates, stereo_direction
 from test_cone_mz import _cell_data, two_cones, widths
 
 

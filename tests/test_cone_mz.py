@@ -21,7 +21,7 @@ from reference.exact.points import validate_points
 from reference.solvers.cone import _cells, _zone
 from reference.solvers.cylinder._common import _chart
 from reference.verifier import cone as vcone, cone_cells as vc
-from reference.verifier.cylinder import cell_coordinates
+from reference.verifier.cylinder_cells import cell_coordinates
 
 
 def rotation(seed):

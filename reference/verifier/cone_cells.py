@@ -18,8 +18,8 @@ import numpy as np
 from reference._errors import CertificateFormatError
 from reference.exact.numbers import float_down, sqrt_bounds
 from reference.exact.points import PointSet
-from reference.verifier.cylinder import (cell_coordinates, covers_faces, MAX_CELL_SUBSET,
-                                         MAX_CELLS, MAX_LEVEL, mz_cell_lower)
+from reference.verifier.cylinder import MAX_CELL_SUBSET, MAX_CELLS, MAX_LEVEL, mz_cell_lower
+from reference.verifier.cylinder_cells import cell_coordinates, covers_faces
 from reference.verifier.cylinder_lp import FACES, SQRT2_HI, unit_below
 from reference.verifier.cone_lp import (delta_min, float_number, read_center_h, read_pairs,
                                         read_tilt_piece, read_weights, tilt_of,

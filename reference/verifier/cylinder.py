@@ -71,7 +71,6 @@ from reference.verifier.certificate import (Certificate, register_verifier, Verd
 from reference.verifier.cylinder_cells import (_float_up, _up, _up_square, cell_coordinates,
                                                covers_faces, project_cell)
 # re-exported: tests/test_cone_lp.py imports it from here
-from reference.verifier.cylinder_cells import stereo_direction  # noqa: F401
 from reference.verifier.cylinder_lp import lp_cell_lower, read_lp
 from reference.verifier.circle import (closing_target, distinct_indices, gap_closed,
                                        mec_exact_lower, mzc_lower_bound, slack_of)

@@ -15,18 +15,17 @@ import time
 
 import numpy as np
 
+from reference.exact.numbers import float_down, sqrt_bounds
 from reference.exact.points import PointSet
+from reference.solvers.cone._tilt import tilt_piece
 from reference.solvers.cylinder._common import _cell_geometry, _chart
 from reference.verifier.circle import closing_target, slack_of
-from reference.exact.numbers import float_down, sqrt_bounds
 from reference.verifier.cone_cells import (cone_cell_lower, far_pair, MAX_PIECES, MAX_PIECES_TOTAL,
-                                           piece_bound,
-                                           read_cone_cell, read_piece, ring_bound,
+                                           piece_bound, read_cone_cell, read_piece, ring_bound,
                                            tail_bound)
-from reference.verifier.cylinder import cell_coordinates
 from reference.verifier.cone_lp import tilt_of
-from reference.solvers.cone._tilt import tilt_piece
 from reference.verifier.cylinder import MAX_CELL_SUBSET, MAX_CELLS, MAX_LEVEL
+from reference.verifier.cylinder_cells import cell_coordinates
 
 
 #: starting quadtree level of the cells (16 squares on each of the three faces)
