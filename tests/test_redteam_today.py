@@ -198,8 +198,7 @@ def test_no_cone_beyond_the_far_offset_radius_is_within_the_target(seed):
     tm = max(abs(F(tl)), abs(F(th)))
     R = sqrt_bounds(1 + tm * tm * (1 + T * T))[1]
     H = cone_lp._far_offset(P, w, V * R, F(tl), F(th), T)
-    if H is None:
-        pytest.skip("no far-offset radius for this set")
+    assert H is not None, "every seed here has a far-offset radius (chosen so)"
     Hf, Tf, cbf = float(H), float(T), (float(cb[0]), float(cb[1]))
     for sector, (k, sg) in enumerate(((0, 1), (0, -1), (1, 1), (1, -1))):
         def fun(x):
