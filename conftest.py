@@ -12,9 +12,14 @@ This file is loaded for every test path of the repository (``tests/conftest.py``
 - ``pytest -p no:xdist`` (or xdist not installed) runs everything in one process, for
   debugging: the ``-n`` and ``--dist`` options of ``addopts`` are then accepted and ignored
   (``-n 0`` does the same with xdist loaded).
+
+And one fixture: the doctests' ``tempfile.mkdtemp()`` folders go into the test's own
+``tmp_path`` (pytest keeps the last three runs' and removes older ones), not into ``/tmp``
+where nothing would ever remove them.
 """
 
 import os
+import tempfile
 
 import pytest
 
@@ -37,3 +42,17 @@ def pytest_xdist_auto_num_workers(config):
         return max(1, int(env))
     affinity = getattr(os, "sched_getaffinity", None)
     return max(1, len(affinity(0)) if affinity is not None else os.cpu_count() or 1)
+
+
+@pytest.fixture(autouse=True)
+def _doctest_temporary_files(request):
+    """A doctest's temporary files under its ``tmp_path`` (``tempfile.tempdir`` set there)."""
+    if not isinstance(request.node, pytest.DoctestItem):
+        yield
+        return
+    tmp = request.getfixturevalue("tmp_path")
+    old, tempfile.tempdir = tempfile.tempdir, str(tmp)
+    try:
+        yield
+    finally:
+        tempfile.tempdir = old
