@@ -24,7 +24,12 @@ from reference.verifier.cylinder_lp import FACES, SQRT2_HI, unit_below
 from reference.verifier.cone_lp import (delta_min, float_number, read_center_h, read_pairs,
                                         read_tilt_piece, read_weights, tilt_of,
                                         tilt_piece_bound, weighted_mean)
+from reference.verifier.cone_sharp import read_sharp_piece, sharp_piece_bound
 from reference.verifier.flat_claims import check_indices, claim_field, claim_number
+
+
+#: the pieces in ``t'`` (a cell's pieces are all of these kinds or none)
+TILT_KINDS = ("tilt", "sharp")
 
 
 #: most t-pieces in one cell
@@ -77,7 +82,7 @@ def read_cone_cell(c, n: int):
     if isinstance(pc, (str, bytes)) or not hasattr(pc, "__len__") or len(pc) != len(breaks) - 1:
         raise CertificateFormatError("a cell needs one LP piece between consecutive breaks")
     pieces = [read_piece(p, len(sub)) for p in pc]
-    if len({p[0] == "tilt" for p in pieces}) > 1:
+    if len({p[0] in TILT_KINDS for p in pieces}) > 1:
         raise CertificateFormatError("a cone cell's pieces are all tilt pieces (intervals of "
                                      "t') or none (intervals of t)")
     return f, k, i, j, X, Y, sub, breaks, pieces
@@ -86,8 +91,9 @@ def read_cone_cell(c, n: int):
 def read_piece(obj, s: int):
     """A piece: an LP piece (:func:`read_lp_piece`), a ring piece ``{ring: [k, ...]}``,
     indices into the cell's subset (at most :data:`MAX_RING` distinct), returned as
-    ``("ring", indices)``, or a tilt piece ``{center, h, duals}``
-    (:func:`reference.verifier.cone_lp.read_tilt_piece`).
+    ``("ring", indices)``, a tilt piece ``{center, h, duals}``
+    (:func:`reference.verifier.cone_lp.read_tilt_piece`) or a sharp piece, a tilt piece
+    with ``cut`` and ``sharp`` (:func:`reference.verifier.cone_sharp.read_sharp_piece`).
 
     Examples
     --------
@@ -97,6 +103,8 @@ def read_piece(obj, s: int):
     if isinstance(obj, Mapping) and "ring" in obj:
         return "ring", check_indices(obj["ring"], s, "piece ring", limit=MAX_RING,
                                      distinct=True)
+    if isinstance(obj, Mapping) and "sharp" in obj:
+        return read_sharp_piece(obj, s)
     if isinstance(obj, Mapping) and "duals" in obj:
         return read_tilt_piece(obj, s)
     return read_lp_piece(obj, s)
@@ -334,12 +342,15 @@ def cone_cell_lower(ps: PointSet, cell, C, V: float) -> float:
                 return -math.inf
             out = min(out, tl)
         zs = [w for _, _, w in xyz]
-        T = tilt_of(sin_hi, omc_hi) if pieces[0][0] == "tilt" else None
-        if pieces[0][0] == "tilt" and T is None:
+        tilted = pieces[0][0] in TILT_KINDS
+        T = tilt_of(sin_hi, omc_hi) if tilted else None
+        if tilted and T is None:
             return -math.inf
         for t_lo, t_hi, lp in zip(breaks, breaks[1:], pieces):
             if lp[0] == "tilt":
                 pb = tilt_piece_bound(xyz, lp, t_lo, t_hi, T, Vq, cache)
+            elif lp[0] == "sharp":
+                pb = sharp_piece_bound(xyz, lp, t_lo, t_hi, T, Vq, cache)
             elif lp[0] == "ring":
                 pb = ring_bound(ps, cell, lp[1], [zs[r] for r in lp[1]], t_lo, t_hi, eps2, C,
                                 V, cache)

@@ -86,7 +86,8 @@ so when ``gamma > 0`` for one pair in each of the four sectors no cone of the pi
 ``|delta|_inf > H = max (V' q - beta) / gamma`` has ``W <= V``; ``Smax = max(1, H / h)``.
 
 **The piece's bound** on ``W``: ``min(conv(lam - E(1)), conv(min(g(1), g(Smax))), V)``,
-``conv(x) = x / R`` for ``x >= 0`` and ``x`` otherwise (``cos(alpha) <= 1``).  Nothing is
+``conv(x) = x / R`` for ``x >= 0`` and ``x`` otherwise (``cos(alpha) <= 1``); the middle
+term is ``V`` when ``H <= h`` (the cones with ``|delta|_inf > h >= H`` have ``W > V``).  Nothing is
 lost to a rotation: only the remainders ``E`` and ``1 - kappa``, quadratic in ``h`` and
 ``T``.  ``None`` (no bound) when ``T > 1``, a sector has no pair with ``gamma > 0``, the
 weights sum to 0 or a value leaves the float range.  Every step is exact rational
@@ -372,7 +373,17 @@ def tilt_piece_bound(xyz, piece, t_lo: Fraction, t_hi: Fraction, T: Fraction, V:
     >>> 0.0069 < b < 0.00708
     True
     """
-    _, (cx, cy), h, duals = piece
+    parts = tilt_parts(xyz, piece, t_lo, t_hi, T, V, cache)
+    return None if parts is None else min(parts[0], parts[1], V)
+
+
+def tilt_parts(xyz, piece, t_lo: Fraction, t_hi: Fraction, T: Fraction, V: Fraction,
+               cache=None):
+    """``(inside, outside)``: lower bounds on ``W`` over the cones of the piece with
+    ``|delta|_inf <= h`` and with ``|delta|_inf >= h`` (:func:`tilt_piece_bound`), or
+    ``None``.  ``outside`` is ``V`` when the far-offset radius ``H <= h`` (no cone with
+    ``|delta|_inf > H`` has ``W <= V``)."""
+    _, (cx, cy), h, duals = piece[:4]
     kappa = 1 - T * T / 2
     key = ("tilt", cx, cy, T)
     if cache is not None and key in cache:
@@ -428,4 +439,5 @@ def tilt_piece_bound(xyz, piece, t_lo: Fraction, t_hi: Fraction, T: Fraction, V:
     def conv(x):
         return x / R if x >= 0 else x
 
-    return min(conv(lam - E(Fraction(1))), conv(min(g(Fraction(1)), g(smax))), V)
+    outside = V if H <= h else conv(min(g(Fraction(1)), g(smax)))
+    return conv(lam - E(Fraction(1))), outside

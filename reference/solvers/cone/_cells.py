@@ -17,15 +17,17 @@ import numpy as np
 
 from reference.exact.numbers import float_down, sqrt_bounds
 from reference.exact.points import PointSet
+from reference.solvers.cone._sharp import sharp_piece
 from reference.solvers.cone._tilt import tilt_piece
-from reference.solvers.cylinder._common import _cell_geometry, _chart
+from reference.solvers.cylinder._common import _cell_geometry, _chart, _stereo
 from reference.verifier.circle import closing_target, slack_of
 from reference.verifier.cone_cells import (cone_cell_lower, far_pair, MAX_PIECES, MAX_PIECES_TOTAL,
                                            piece_bound, read_cone_cell, read_piece, ring_bound,
                                            tail_bound)
 from reference.verifier.cone_lp import tilt_of
 from reference.verifier.cylinder import MAX_CELL_SUBSET, MAX_CELLS, MAX_LEVEL
-from reference.verifier.cylinder_cells import cell_coordinates
+from reference.verifier.cylinder_cells import (cell_angle, cell_coordinates, cell_corners,
+                                               stereo_direction)
 
 
 #: starting quadtree level of the cells (16 squares on each of the three faces)
@@ -167,14 +169,45 @@ def _breaks(t_star, b0, bm, width=0.01):
     return uniq
 
 
+def near_star(f, k, i, j, star, reach: float = 1.0) -> bool:
+    """Is the chart point ``star`` (the claimed direction) in the cell's square widened by
+    ``reach`` sides on each side?"""
+    side = 2.0 / (1 << k)
+    fs, (ss, ts) = star
+    s_lo, t_lo = -1 + i * side, -1 + j * side
+    return fs == f and s_lo - reach * side <= ss <= s_lo + (1 + reach) * side \
+        and t_lo - reach * side <= ts <= t_lo + (1 + reach) * side
+
+
+def star_geometry(f, k, i, j, star):
+    """The cell's geometry (``X, Y, u, sin_d``, as ``_cell_geometry``) expanded at the
+    claimed direction ``star`` instead of the cell's centre (the verifier bounds the angle
+    to the cell's corners from any direction)."""
+    fs, (ss, ts) = star
+    w = [ss, ts]
+    w.insert(fs, 1.0)
+    X, Y = _stereo(w)
+    u = stereo_direction(Fraction(X), Fraction(Y))
+    ang = cell_angle(u, cell_corners(f, k, i, j))
+    sin_d = math.inf if ang is None else float(ang[0]) * (1 + 1e-9)
+    return X, Y, np.array([float(t) for t in u]), sin_d
+
+
 def make_cell(ps: PointSet, f, k, i, j, star, sub, Cf, C, t_claim, a, target,
-              max_pieces: int = 12, tilt: bool = True, parent_breaks=None):
+              max_pieces: int = 12, tilt: bool = True, parent_breaks=None, slack=None):
     """One witness cell and the verifier's exact bound of it: ``(bound, cell)``; with
     ``tilt``, a cell narrow enough (tilt bound at most 1) gets tilt pieces
     (:mod:`reference.verifier.cone_lp`), the others the first-order pieces; a tilt cell
-    starts from ``parent_breaks`` when given."""
+    starts from ``parent_breaks`` when given.  With ``slack``, a tilt cell next to the
+    claimed direction is expanded there, about the claimed axis point, and its piece at the
+    claimed angle is a sharp piece (:mod:`reference.verifier.cone_sharp`) when one reaches
+    the target."""
     v = ps.values
-    X, Y, u, sin_d = _cell_geometry(f, k, i, j, star)
+    sharp = tilt and slack is not None and k >= START_LEVEL and near_star(f, k, i, j, star)
+    if sharp:
+        X, Y, u, sin_d = star_geometry(f, k, i, j, star)
+    else:
+        X, Y, u, sin_d = _cell_geometry(f, k, i, j, star)
     cell0 = [f, k, i, j, X, Y, sub]
     dummy = [[-1.0, 1.0], [{"center": [0.0, 0.0], "h": 1.0, "y": [1.0] * len(sub),
                             "z": [1.0] * len(sub)}]]
@@ -192,7 +225,7 @@ def make_cell(ps: PointSet, f, k, i, j, star, sub, Cf, C, t_claim, a, target,
     # the reference offset: the model's optimum on a wide box at the claimed angle
     cbar = np.zeros(2)
     tc = min(max(t0, b0), bm)
-    for hb in (0.05 * ps.extent(), 1e-3 * ps.extent()):
+    for hb in (() if sharp else (0.05 * ps.extent(), 1e-3 * ps.extent())):
         got = _piece_lp(xyz[:, :2] - cbar, xyz[:, 2], hb, tc - 1e-9, tc + 1e-9)
         if got is None:
             break
@@ -212,7 +245,12 @@ def make_cell(ps: PointSet, f, k, i, j, star, sub, Cf, C, t_claim, a, target,
 
     def piece(t_lo, t_hi):
         if Tq is not None:
-            return tilt_piece(P, z, cbar, xyz_q, Tq, t_lo, t_hi, target, cache)
+            best = tilt_piece(P, z, cbar, xyz_q, Tq, t_lo, t_hi, target, cache)
+            if sharp and best[0] < target and t_lo <= t0 <= t_hi:
+                got = sharp_piece(P, z, xyz_q, Tq, t_lo, t_hi, t0, target, slack, cache)
+                if got is not None and got[0] > best[0]:
+                    best = got
+            return best
         H = _far_est(P, z, target + eps2, t_lo, t_hi)
         h = max(1.02 * H if H is not None else 1e-3 * ps.extent(), 1e-12 * ps.extent())
         got = _piece_lp(P, z, h, t_lo, t_hi)
@@ -282,7 +320,7 @@ def branch_and_bound(ps: PointSet, C, o, a, psi, upper: float, sub, *, max_cells
 
     def evaluate(f, k, i, j, parent_breaks=None):
         return make_cell(ps, f, k, i, j, star, sub, Cf, C, t_claim, np.asarray(a, float),
-                         target, parent_breaks=parent_breaks)
+                         target, parent_breaks=parent_breaks, slack=slack)
 
     heap, count = [], 0
     level = START_LEVEL if max_cells >= 3 << (2 * START_LEVEL) else 0
