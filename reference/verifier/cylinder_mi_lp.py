@@ -15,6 +15,7 @@ from reference.exact.numbers import float_down, float_up, sqrt_bounds
 from reference.exact.points import PointSet
 from reference.verifier.cylinder_cells import cell_coordinates, householder_frame, stereo_direction
 from reference.verifier.cylinder_lp import SQRT2_HI
+from reference.verifier.cylinder_mi_sharp import read_sharp, sharp_box_upper
 from reference.verifier.flat_claims import claim_number
 
 
@@ -23,16 +24,18 @@ FACES = (None, (0, 1), (0, -1), (1, 1), (1, -1))
 
 
 def read_mi_lp(obj, s: int):
-    """``(cbar, H, weights, smax, region, tilt)`` of an LP cell's part ``{center: [x, y],
+    """``(cbar, H, weights, smax, region, tilt, sharp)`` of an LP cell's part ``{center: [x, y],
     h: H > 0, weights: five lists of s numbers >= 0 (the box, then the faces of FACES),
     smax >= 1}`` and the optional ``region`` (five lists of ``K = 16`` numbers ``>= 0``,
     the multipliers of the region's half-planes; absent: zeros) and ``tilt`` (two numbers,
-    the tilt at which ``G(0)`` is bounded below; absent: zero) (:func:`mi_lp_upper`); every
-    value is rounded to a float (any value is valid: it can only weaken the bound).
+    the tilt at which ``G(0)`` is bounded below; absent: zero) and ``sharp`` (the box's
+    sub-box weights, :func:`reference.verifier.cylinder_mi_sharp.read_sharp`; absent:
+    ``None``) (:func:`mi_lp_upper`); every value is rounded to a float (any value is
+    valid: it can only weaken the bound).
 
     Examples
     --------
-    >>> cb, H, w, sm, mu, tilt = read_mi_lp({"center": [0, 0.5], "h": 0.25,
+    >>> cb, H, w, sm, mu, tilt, sharp = read_mi_lp({"center": [0, 0.5], "h": 0.25,
     ...                                "weights": [[1, 0]] * 5, "smax": 4}, 2)
     >>> cb, H, w[0], sm, sum(mu[0])
     ((Fraction(0, 1), Fraction(1, 2)), Fraction(1, 4), (Fraction(1, 1), Fraction(0, 1)), Fraction(4, 1), Fraction(0, 1))
@@ -57,7 +60,8 @@ def read_mi_lp(obj, s: int):
     if isinstance(tilt, (str, bytes)) or not hasattr(tilt, "__len__") or len(tilt) != 2:
         raise CertificateFormatError("MI LP cell tilt must be two numbers")
     tilt = tuple(Fraction(float(claim_number(x, "MI LP tilt"))) for x in tilt)
-    return (num[0], num[1]), num[2], out, num[3], mu, tilt
+    sharp = read_sharp(obj.get("sharp"), s, REGION_K)
+    return (num[0], num[1]), num[2], out, num[3], mu, tilt, sharp
 
 
 #: the region's directions ``g_k`` as exact rationals (filled on first use)
@@ -132,7 +136,10 @@ def mi_lp_upper(ps: PointSet, cell, lp, C, frame, budget: list):
     over the box in ``delta`` times the disc in ``tau`` is ``a0 + H (|a_1| + |a_2|) + T
     |(a_3, a_4)|_2`` (the norm rounded up; weak duality):
 
-    * ``|delta|_inf <= H``: at most ``lam_box + E(1)``;
+    * ``|delta|_inf <= H``: at most ``lam_box + E(1)``, or the sharp part's bound when the
+      certificate has one and it is less (:func:`reference.verifier.cylinder_mi_sharp.
+      sharp_box_upper`: 16 sub-boxes about a split point, a pointwise convex remainder,
+      the largest value at a vertex; it covers ``|tau|_inf <= T``, which holds the disc);
     * ``H <= |delta|_inf = s H <= smax H``: ``delta / s`` is on a face, so concavity gives
       ``G(delta) <= F0 + s (mb - F0)`` with ``mb`` the largest face bound and ``F0 = min_i
       v_i(0, tau0) <= G(0)`` for the certificate's ``tilt`` ``tau0`` (zero when absent or
@@ -187,7 +194,7 @@ def mi_lp_upper(ps: PointSet, cell, lp, C, frame, budget: list):
         for (gx, gy), bk in zip(G_DIRS_EXACT, b.tolist()):
             rows.append((Fraction(bk) - gx * cx - gy * cy, (-gx, -gy)))
         feasible = all(r0 >= 0 for r0, _ in rows)
-        terms, ms = [], []
+        terms, ms, rel = [], [], []
         for x, y, w in pts:
             px, py = x - cx, y - cy
             m = Fraction(math.hypot(float(px), float(py)))
@@ -196,6 +203,7 @@ def mi_lp_upper(ps: PointSet, cell, lp, C, frame, budget: list):
             terms.append(((px * px + py * py + m * m) / (2 * m),
                           [-px / m, -py / m, -w * px / m, -w * py / m]))
             ms.append((m, abs(w)))
+            rel.append(((px, py), w))
 
         def E(s):
             return max((SQRT2_HI * s * H + aw * T) ** 2 / (2 * m) for m, aw in ms)
@@ -212,7 +220,12 @@ def mi_lp_upper(ps: PointSet, cell, lp, C, frame, budget: list):
         def g(s):
             return F0 + s * (mb - F0) + E(s)
 
-        inner = max(bounds[0] + E(1), g(Fraction(1)), g(smax))
+        box = bounds[0] + E(1)
+        if len(lp) > 6 and lp[6] is not None:
+            sb = sharp_box_upper(rel, H, T, rows, lp[6])
+            if sb is not None and sb < box:
+                box = sb
+        inner = max(box, g(Fraction(1)), g(smax))
         R = smax * H
         box = (float_up(cx - R), float_down(cx + R), float_up(cy - R), float_down(cy + R))
         val, at = region_nearest_max(Q, b, budget, box)
