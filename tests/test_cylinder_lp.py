@@ -132,7 +132,7 @@ def test_random_weights_give_valid_weaker_bounds(lp_case):
     P, ps, res, C, lps = lp_case
     rng = np.random.default_rng(4)
     cell = lps[0]
-    cbar, h, duals, tilt = cell[7]
+    cbar, h, duals, tilt = cell[7][:4]
     s = len(cell[6])
     forged = tuple((tuple(Fraction(x) for x in rng.uniform(0, 1, s)),
                     tuple(Fraction(x) for x in rng.uniform(0, 1, s))) for _ in range(5))

@@ -59,8 +59,32 @@ with ``q = |P_i| + |P_j| + (|w_i| + |w_j|) T`` and ``beta = (|P_i| - |w_i| T)_+^
 |w_j| T)^2``.  So when ``gamma > 0`` for one pair in each of the four sectors, no axis of
 the cell with ``|delta|_inf > H = max (V' q - beta) / gamma`` has a width ``<= V``.
 
-**The cell's bound** (MZ) is ``min(lam - E(1), g(1), g(H/h), V)``; (MC) ``min(lam, mb)`` when
-``mb >= F0``.  Bounds over the subset are bounds for all the points (a subset needs no wider
+**Sharp sub-boxes** (optional ``sharp`` part; replaces ``lam - E(1)``, resp. ``lam``, when
+larger).  A pointwise bound without ``kappa`` and without the cell-wide remainder.  From
+Lagrange's identity ``r_i^2 >= rho_i^2 / (1 + |tau|^2)`` and ``1/sqrt(1+x) >= 1 - x/2``
+(``x >= 0``), ``r_i >= rho_i - rho_i |tau|^2/2 >= l_i - K |tau|^2`` on the box ``|delta|_inf <=
+h, |tau|_inf <= T``, with ``2K = Pmax + sqrt2 h + w_max sqrt2 T >= |P_i| + |delta|_2 + |w_i|
+|tau|_2 >= rho_i`` (``|tau|_2 <= sqrt2 T`` on the box, not only ``T`` as on the cell).  Upper,
+by AM-GM as above: ``r_j <= v_j + (|delta|_2 + w_max |tau|_2)^2 / (2 m_min)``.  So on the box
+
+    ``W >= max_i l_i - min_j v_j - Q``,  ``Q = K |tau|^2 + (|delta|_2 + w_max |tau|_2)^2 /
+    (2 m_min)``
+
+(MC: ``max_i r_i >= max_i l_i - K |tau|^2``).  ``Q`` is convex (``|tau|^2`` is, and the
+square of a nonnegative sum of norms is) and nondecreasing in ``|delta|_2, |tau|_2``.  The
+certificate's split point ``c`` (clipped into the box) cuts the box into 16 sub-boxes
+``B_k`` (bit ``b`` of ``k`` set: the upper side ``[c_b, hw_b]`` in coordinate ``b``, else
+``[-hw_b, c_b]``; together they cover the box); each has weights ``y, z >= 0`` (normalised),
+so ``max_i l_i - min_j v_j >= A_k = sum y_i l_i - sum z_j v_j`` (affine) and ``W >= A_k -
+Q``, a concave function: its minimum over ``B_k`` is at one of the 16 vertices of ``B_k``.
+The bound is the least over the sub-boxes and their vertices of ``A_k - Q_hi`` (``Q_hi``
+from upper bounds of the two norms, ``sqrt_bounds``), exact.  It holds for every axis of
+the cell with ``|delta|_inf <= h``: that is what ``lam - E(1)`` bounds.  Near a sharp
+minimum of the model at ``c ~ 0`` each ``A_k`` grows linearly away from ``c`` and beats the
+quadratic ``Q``, where ``lam - E(1)`` loses ``~ R T^2 / 2`` at once.
+
+**The cell's bound** (MZ) is ``min(max(lam - E(1), sharp), g(1), g(H/h), V)``; (MC)
+``min(max(lam, sharp), mb)`` when ``mb >= F0``.  Bounds over the subset are bounds for all the points (a subset needs no wider
 zone, no larger cylinder; the far-offset pairs are data points).  ``-inf`` (no bound) when
 the cell is too wide (``T > 1/8``), a sector has no pair with ``gamma > 0``, or a number
 leaves the float range.
@@ -70,6 +94,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 from collections.abc import Mapping
+from itertools import product
 import math
 
 from reference._errors import CertificateFormatError
@@ -89,6 +114,10 @@ MAX_TILT = Fraction(1, 8)
 FACES = ((0, 1), (0, -1), (1, 1), (1, -1))
 
 
+#: number of sub-boxes of a sharp part (the box cut at the split in each of 4 coordinates)
+SUBBOXES = 16
+
+
 def _num(x, what):
     # every value of an LP part is valid whatever it is (it can only weaken the bound), so
     # it is rounded to a float: a 4096-digit rational costs no more than a float
@@ -101,35 +130,19 @@ def _two(obj, what):
     return _num(obj[0], f"LP {what}"), _num(obj[1], f"LP {what}")
 
 
-def read_lp(obj, s: int, mc: bool):
-    """``(cbar, h, duals, tilt)`` from a cell's LP part: a mapping with ``center`` (two exact
-    numbers), ``h > 0``, ``duals``, five pairs ``[y, z]`` of nonnegative weights over the
-    cell's subset (``z`` empty for MC), and optionally ``tilt`` (two numbers: a tilt at which
-    ``f(0, tilt)`` bounds ``F(0)``; ignored outside the cell's tilt box).  Every value is
-    rounded to a float (any value is valid, so rounding cannot make a bound false; it
-    bounds the cost of the rational arithmetic).
+_WORDS = {5: "five", 16: "sixteen"}
 
-    Examples
-    --------
-    >>> cb, h, d, t = read_lp({"center": [0, 0.5], "h": 1e-3,
-    ...                        "duals": [[[1, 0], []]] * 5}, 2, True)
-    >>> cb, h == Fraction(1e-3), d[0], t
-    ((Fraction(0, 1), Fraction(1, 2)), True, ((Fraction(1, 1), Fraction(0, 1)), ()), None)
-    """
-    if not isinstance(obj, Mapping):
-        raise CertificateFormatError("a cell's LP part is a mapping {center, h, duals}")
-    cbar = _two(obj.get("center"), "center")
-    tilt = _two(obj["tilt"], "tilt") if "tilt" in obj else None
-    h = _num(obj.get("h"), "LP h")
-    if not h > 0:
-        raise CertificateFormatError("LP cell h must be > 0")
-    duals = obj.get("duals")
-    if isinstance(duals, (str, bytes)) or not hasattr(duals, "__len__") or len(duals) != 5:
-        raise CertificateFormatError("LP cell duals must be five [y, z] pairs")
+
+def _weights(pairs, count: int, s: int, mc: bool, what: str):
+    """``count`` pairs ``[y, z]`` of nonnegative weights over a subset of ``s`` points (``z``
+    empty for MC), each rounded to a float (:func:`_num`)."""
+    msg = f"LP cell {what} must be {_WORDS.get(count, count)} [y, z] pairs"
+    if isinstance(pairs, (str, bytes)) or not hasattr(pairs, "__len__") or len(pairs) != count:
+        raise CertificateFormatError(msg)
     out = []
-    for pair in duals:
+    for pair in pairs:
         if isinstance(pair, (str, bytes)) or not hasattr(pair, "__len__") or len(pair) != 2:
-            raise CertificateFormatError("LP cell duals must be five [y, z] pairs")
+            raise CertificateFormatError(msg)
         ws = []
         for part, need in zip(pair, (s, 0 if mc else s)):
             if isinstance(part, (str, bytes)) or not hasattr(part, "__len__") \
@@ -140,7 +153,57 @@ def read_lp(obj, s: int, mc: bool):
                 raise CertificateFormatError("LP cell weights must be >= 0")
             ws.append(vals)
         out.append(tuple(ws))
-    return cbar, h, tuple(out), tilt
+    return tuple(out)
+
+
+def read_lp(obj, s: int, mc: bool):
+    """``(cbar, h, duals, tilt, sharp)`` from a cell's LP part: a mapping with ``center``
+    (two exact numbers), ``h > 0``, ``duals``, five pairs ``[y, z]`` of nonnegative weights
+    over the cell's subset (``z`` empty for MC), optionally ``tilt`` (two numbers: a tilt at
+    which ``f(0, tilt)`` bounds ``F(0)``; ignored outside the cell's tilt box) and
+    optionally ``sharp`` (:func:`read_sharp`; ``None`` when absent).  Every value is
+    rounded to a float (any value is valid, so rounding cannot make a bound false; it
+    bounds the cost of the rational arithmetic).
+
+    Examples
+    --------
+    >>> cb, h, d, t, sh = read_lp({"center": [0, 0.5], "h": 1e-3,
+    ...                            "duals": [[[1, 0], []]] * 5}, 2, True)
+    >>> cb, h == Fraction(1e-3), d[0], t, sh
+    ((Fraction(0, 1), Fraction(1, 2)), True, ((Fraction(1, 1), Fraction(0, 1)), ()), None, None)
+    """
+    if not isinstance(obj, Mapping):
+        raise CertificateFormatError("a cell's LP part is a mapping {center, h, duals}")
+    cbar = _two(obj.get("center"), "center")
+    tilt = _two(obj["tilt"], "tilt") if "tilt" in obj else None
+    h = _num(obj.get("h"), "LP h")
+    if not h > 0:
+        raise CertificateFormatError("LP cell h must be > 0")
+    duals = _weights(obj.get("duals"), 5, s, mc, "duals")
+    sharp = read_sharp(obj["sharp"], s, mc) if "sharp" in obj else None
+    return cbar, h, duals, tilt, sharp
+
+
+def read_sharp(obj, s: int, mc: bool):
+    """``(split, duals)`` from an LP part's ``sharp`` entry: a mapping with ``split``
+    (four numbers ``(delta_1, delta_2, tau_1, tau_2)``, clipped into the box when used: any
+    value is valid) and ``duals``, :data:`SUBBOXES` pairs ``[y, z]`` of nonnegative
+    weights, pair ``k`` for the sub-box on the upper side of the split in coordinate
+    ``b`` iff bit ``b`` of ``k`` is set (module docstring, *Sharp sub-boxes*).
+
+    Examples
+    --------
+    >>> c, d = read_sharp({"split": [0, 0, 0, 1e-3], "duals": [[[1, 1], []]] * 16}, 2, True)
+    >>> c[3] == Fraction(1e-3), len(d), d[5]
+    (True, 16, ((Fraction(1, 1), Fraction(1, 1)), ()))
+    """
+    if not isinstance(obj, Mapping):
+        raise CertificateFormatError("an LP cell's sharp part is a mapping {split, duals}")
+    split = obj.get("split")
+    if isinstance(split, (str, bytes)) or not hasattr(split, "__len__") or len(split) != 4:
+        raise CertificateFormatError("LP cell sharp split must be four numbers")
+    split = tuple(_num(x, "LP sharp split") for x in split)
+    return split, _weights(obj.get("duals"), SUBBOXES, s, mc, "sharp duals")
 
 
 def unit_below(x: Fraction, y: Fraction):
@@ -191,6 +254,70 @@ def _box_min(aff, h, T, face=None):
     return val
 
 
+def sharp_lower(ell, ups, P, h, T, sharp, mc: bool):
+    """The sharp sub-boxes' bound (module docstring): a rational at most the zone width
+    (MZ) or the largest distance (MC) of the subset about every axis with ``|delta|_inf <=
+    h, |tau|_inf <= T``; ``None`` when a weight vector sums to 0 or no point has ``m > 0``.
+    ``ell``, ``ups``: the affine ``l_i`` (without ``kappa``) and ``v_j`` (``None`` where
+    ``m_j = 0``); ``P``: exact ``(P_x, P_y, w)``; ``sharp`` from :func:`read_sharp`.
+
+    Examples
+    --------
+    Four points of a unit circle at heights -1 and 1, the split at 0, uniform weights on
+    the outer side: the bound at a tilt of ``1e-3`` is a little below the radius 1.
+
+    >>> P = [(Fraction(x), Fraction(y), Fraction(z)) for z in (-1, 1)
+    ...      for x, y in ((1, 0), (0, 1), (-1, 0), (0, -1))]
+    >>> ell = [(Fraction(1), (-x, -y, -w * x, -w * y)) for x, y, w in P]
+    >>> sh = ((Fraction(0),) * 4, ((tuple([Fraction(1)] * 8), ()),) * SUBBOXES)
+    >>> b = sharp_lower(ell, None, P, Fraction(1, 10**4), Fraction(1, 10**3), sh, True)
+    >>> 0.99 < b < 1
+    True
+    """
+    split, duals = sharp
+    hw = (h, h, T, T)
+    c = [min(max(x, -b), b) for x, b in zip(split, hw)]
+    grid = [(-b, ck, b) for b, ck in zip(hw, c)]
+    pmax = max(sqrt_bounds(x * x + y * y)[1] for x, y, _ in P)
+    wmax = max(abs(w) for _, _, w in P)
+    K = (pmax + SQRT2_HI * h + wmax * SQRT2_HI * T) / 2
+    if not mc:
+        ms = [u[2] for u in ups if u is not None]
+        if not ms:
+            return None
+        half_m = 1 / (2 * min(ms))
+    Qs = {}
+
+    def Q(t):
+        if t not in Qs:
+            tt = t[2] * t[2] + t[3] * t[3]
+            val = K * tt
+            if not mc:
+                nd = sqrt_bounds(t[0] * t[0] + t[1] * t[1])[1]
+                val += (nd + wmax * sqrt_bounds(tt)[1]) ** 2 * half_m
+            Qs[t] = val
+        return Qs[t]
+
+    best = None
+    for k, (yw, zw) in enumerate(duals):
+        a = _affine(ell, yw)
+        if a is None:
+            return None
+        if not mc:
+            b = _affine([u[:2] if u is not None else (0, (0, 0, 0, 0)) for u in ups],
+                        [z if u is not None else 0 for z, u in zip(zw, ups)])
+            if b is None:
+                return None
+            a = (a[0] - b[0], [p - q for p, q in zip(a[1], b[1])])
+        a0, g = a
+        sides = [(1, 2) if k >> b & 1 else (0, 1) for b in range(4)]
+        for v in product(*sides):
+            t = tuple(grid[b][v[b]] for b in range(4))
+            val = a0 + sum(gb * tb for gb, tb in zip(g, t) if gb) - Q(t)
+            best = val if best is None else min(best, val)
+    return best
+
+
 def _far_offset(pts, V, T):
     """``H`` such that no axis of the cell with ``|delta|_inf > H`` has a zone width
     ``<= V`` (module docstring), or ``None`` when a sector has no pair with ``gamma > 0``.
@@ -221,6 +348,61 @@ def _far_offset(pts, V, T):
     return H
 
 
+def _tilt_bound(sin_hi: Fraction, omc_hi: Fraction):
+    """The rational tilt bound ``T >= tan(angle)`` of a cell, or ``None`` when it is wider
+    than :data:`MAX_TILT` (or the angle is 90 degrees or more)."""
+    cos_lo = 1 - omc_hi
+    if not cos_lo > 0:
+        return None
+    T = Fraction(float_up(sin_hi / cos_lo))
+    return T if T <= MAX_TILT else None
+
+
+def _linear_model(pts, cx, cy):
+    """``(P, ell, ups)``: the subset about ``cbar = (cx, cy)``, the affine ``l_i = g_i.Z_i``
+    (``(constant, gradient in (delta, tau))``, no ``kappa``) and ``v_j`` with its ``m_j``
+    (``None`` where ``m_j = 0``) of the module docstring."""
+    P = [(x - cx, y - cy, w) for x, y, w in pts]
+    ell, ups = [], []
+    for x, y, w in P:
+        gx, gy = unit_below(x, y)
+        ell.append((gx * x + gy * y, (-gx, -gy, -w * gx, -w * gy)))
+        m = Fraction(math.hypot(float(x), float(y)))
+        if not (m > 0 and math.isfinite(m)):
+            ups.append(None)
+            continue
+        ups.append(((x * x + y * y + m * m) / (2 * m),
+                    (-x / m, -y / m, -w * x / m, -w * y / m), m))
+    return P, ell, ups
+
+
+def sharp_cell_lower(pts, lp, sin_hi: Fraction, omc_hi: Fraction, mc: bool) -> float:
+    """The sharp sub-boxes' bound alone (:func:`sharp_lower`, rounded down) for an LP part
+    with a ``sharp`` entry: over every axis of the cell with ``|delta|_inf <= h`` about the
+    part's centre, the zone width (MZ) or the largest distance (MC) of the subset is at
+    least this; ``-inf`` when no bound is established (arguments as
+    :func:`lp_cell_lower`).
+
+    Examples
+    --------
+    >>> pts = [(Fraction(x), Fraction(y), Fraction(z))
+    ...        for z in (-1, 1) for x, y in ((1, 0), (0, 1), (-1, 0), (0, -1))]
+    >>> sh = ((Fraction(0),) * 4, ((tuple([Fraction(1)] * 8), ()),) * SUBBOXES)
+    >>> lp = ((Fraction(0), Fraction(0)), Fraction(1, 10**4), None, None, sh)
+    >>> 0.99 < sharp_cell_lower(pts, lp, Fraction(1, 10**3), Fraction(0), True) < 1
+    True
+    """
+    try:
+        T = _tilt_bound(sin_hi, omc_hi)
+        if T is None or len(lp) < 5 or lp[4] is None:
+            return -math.inf
+        P, ell, ups = _linear_model(pts, *lp[0])
+        got = sharp_lower(ell, ups, P, lp[1], T, lp[4], mc)
+        return -math.inf if got is None else float_down(got)
+    except (OverflowError, ZeroDivisionError, ValueError):
+        return -math.inf
+
+
 def lp_cell_lower(pts, lp, sin_hi: Fraction, omc_hi: Fraction, V: float, mc: bool) -> float:
     """Rigorous float lower bound of an LP cell (module docstring): over every axis whose
     direction is in the cell, the zone width (MZ) or the largest distance (MC) of the
@@ -239,29 +421,17 @@ def lp_cell_lower(pts, lp, sin_hi: Fraction, omc_hi: Fraction, V: float, mc: boo
     >>> 0.96 < lp_cell_lower(pts, lp, Fraction(0), Fraction(0), 1.0, True) <= 1.0
     True
     """
-    cos_lo = 1 - omc_hi
-    if not cos_lo > 0:
-        return -math.inf
     try:
-        T = Fraction(float_up(sin_hi / cos_lo))
-        if T > MAX_TILT:
+        T = _tilt_bound(sin_hi, omc_hi)
+        if T is None:
             return -math.inf
-        (cx, cy), h, duals, tilt = lp
-        P = [(x - cx, y - cy, w) for x, y, w in pts]
+        (cx, cy), h, duals, tilt = lp[:4]
+        sharp = lp[4] if len(lp) > 4 else None
+        P, ell0, ups = _linear_model(pts, cx, cy)
+        ms = [u[2] for u in ups if u is not None]
+        ws = [abs(w) for (_, _, w), u in zip(P, ups) if u is not None]
         kappa = 1 - T * T / 2
-        ell, ups, ms, ws = [], [], [], []
-        for x, y, w in P:
-            gx, gy = unit_below(x, y)
-            ell.append((kappa * (gx * x + gy * y),
-                        (-kappa * gx, -kappa * gy, -kappa * w * gx, -kappa * w * gy)))
-            m = Fraction(math.hypot(float(x), float(y)))
-            if not (m > 0 and math.isfinite(m)):
-                ups.append(None)
-                continue
-            ups.append(((x * x + y * y + m * m) / (2 * m),
-                        (-x / m, -y / m, -w * x / m, -w * y / m)))
-            ms.append(m)
-            ws.append(abs(w))
+        ell = [(kappa * t0, [kappa * t for t in ta]) for t0, ta in ell0]
         bounds = []
         for (yw, zw), face in zip(duals, (None,) + FACES):
             a = _affine(ell, yw)
@@ -269,7 +439,7 @@ def lp_cell_lower(pts, lp, sin_hi: Fraction, omc_hi: Fraction, V: float, mc: boo
                 return -math.inf
             if not mc:
                 zw = [z if u is not None else 0 for z, u in zip(zw, ups)]
-                b = _affine([u or (0, (0, 0, 0, 0)) for u in ups], zw)
+                b = _affine([u[:2] if u else (0, (0, 0, 0, 0)) for u in ups], zw)
                 if b is None:
                     return -math.inf
                 a = (a[0] - b[0], [p - q for p, q in zip(a[1], b[1])])
@@ -283,8 +453,17 @@ def lp_cell_lower(pts, lp, sin_hi: Fraction, omc_hi: Fraction, V: float, mc: boo
             if not mc:
                 val -= min(u[0] + u[1][2] * t[0] + u[1][3] * t[1] for u in ups if u is not None)
             F0 = val if F0 is None else min(F0, val)
+
+        def inner(box, cap):
+            # the box's bound: the larger of lam's and the sharp sub-boxes' (computed only
+            # when it can raise the cell's bound, at most cap)
+            if sharp is None or box >= cap:
+                return box
+            got = sharp_lower(ell0, ups, P, h, T, sharp, mc)
+            return box if got is None else max(box, got)
+
         if mc:
-            return float_down(min(lam, mb)) if mb >= F0 else -math.inf
+            return float_down(min(inner(lam, mb), mb)) if mb >= F0 else -math.inf
         wmax, mmin = max(ws), min(ms)
 
         def g(s):
@@ -297,6 +476,7 @@ def lp_cell_lower(pts, lp, sin_hi: Fraction, omc_hi: Fraction, V: float, mc: boo
             return -math.inf
         smax = max(Fraction(1), H / h)
         E1 = (SQRT2_HI * h + wmax * T) ** 2 / (2 * mmin)
-        return float_down(min(lam - E1, g(Fraction(1)), g(smax), Vq))
+        rest = min(g(Fraction(1)), g(smax), Vq)
+        return float_down(min(inner(lam - E1, rest), rest))
     except (OverflowError, ZeroDivisionError, ValueError):
         return -math.inf

@@ -8,6 +8,7 @@ Nothing here is trusted: the certificate is checked by :func:`reference.verify`
 
 from __future__ import annotations
 
+from fractions import Fraction
 import heapq
 import math
 import time
@@ -19,8 +20,9 @@ from reference.exact.numbers import float_down, float_up, sqrt_bounds
 from reference.exact.points import PointSet, validate_points
 from reference.verifier.circle import slack_of
 from reference.verifier.cylinder import axis_extremes, MAX_CELL_SUBSET, MAX_CELLS, MAX_LEVEL
+from reference.verifier.cylinder_cells import cell_angle, cell_corners, stereo_direction
 from reference.solvers.cylinder._exchange import _exchange_subset, _zone_2d
-from reference.solvers.cylinder.lp_cells import propose
+from reference.solvers.cylinder.lp_cells import propose, propose_sharp
 
 
 #: starting quadtree level of the cells (16 squares on each of the three faces)
@@ -29,6 +31,11 @@ START_LEVEL = 2
 
 #: widest cell (sine of its angular radius) for which an LP cell is tried
 LP_MAX_SIN = 1e-2
+
+
+#: largest sine of the angle from the claimed direction to a cell's corners for which a
+#: cell expanded at the claimed axis with sharp sub-boxes is tried
+SHARP_MAX_SIN = 4e-3
 
 
 def prepare(points, name: str = "points") -> PointSet:
@@ -230,7 +237,6 @@ def exact_axis(ps: PointSet, o, a):
     direction; the exact extremes about it (:func:`axis_extremes`)."""
     g = [float(x) for x in (np.asarray(o) - ps.values[0])]
     A = [float(x) for x in a]
-    from fractions import Fraction
     P = ps.exact(0)
     C = [P[j] + Fraction(g[j]) for j in range(3)]
     ext = axis_extremes(ps, C, [Fraction(x) for x in A])
@@ -354,8 +360,6 @@ def _estimate(v, sub, u, o, sin_d, method, value=None):
 
 def _cell_geometry(f, k, i, j, star):
     """The cell's direction (stereographic floats) and the sine of its angular radius."""
-    from fractions import Fraction
-    from reference.verifier.cylinder_cells import cell_angle, cell_corners, stereo_direction
     X, Y = _cell_direction(f, k, i, j, star)
     u = stereo_direction(Fraction(X), Fraction(Y))
     ang = cell_angle(u, cell_corners(f, k, i, j))
@@ -414,6 +418,9 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
     ext = ps.extent()
     # every subset is drawn from the pool: |p - C| over it bounds |z| and |w| of _estimate
     rho_pool = float(np.sqrt(((v[pool] - of) ** 2).sum(axis=1)).max())
+    X_star, Y_star = _stereo(a)
+    u_star = stereo_direction(Fraction(X_star), Fraction(Y_star))
+    sharp_fail = [math.inf]
 
     def evaluate(f, k, i, j):
         X, Y, u, sin_d = _cell_geometry(f, k, i, j, star)
@@ -439,6 +446,17 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
                 lb, cell = est, [f, k, i, j, X, Y, sub]
             if lb >= target:
                 return lb, cell
+        # a cell near the claimed direction: expanded at the claimed axis, with sharp
+        # sub-boxes (a failure at one angle skips the cells at least that far)
+        ang = cell_angle(u_star, cell_corners(f, k, i, j))
+        if ang is not None and float(ang[0]) < min(SHARP_MAX_SIN, sharp_fail[0]):
+            got = propose_sharp(ps, [f, k, i, j, X_star, Y_star, lp_sub], C, method, target,
+                                slack, r_max)
+            if got is not None and got[0] >= target:
+                return got
+            sharp_fail[0] = min(sharp_fail[0], float(ang[0]))
+            if got is not None and got[0] > lb:
+                lb, cell = got
         # an LP cell holding the claimed direction is worth at most about the claim, so
         # its margin is at most the slack: no use solving it while its curvature term
         # R T^2 / 2 (lp_cells.propose) is beyond that

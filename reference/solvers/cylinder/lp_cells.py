@@ -9,6 +9,7 @@ to rounding, and the verifier's exact bound decides what the cell is worth.
 from __future__ import annotations
 
 from fractions import Fraction
+from itertools import product
 import math
 
 import numpy as np
@@ -84,6 +85,22 @@ def _solve(A3, cbar, h, T, mc, fix=None):
     return val, xi[:2] * h, xi[2:] * T, y, z
 
 
+def _coordinates(ps, cell, C):
+    """The cell's exact subset coordinates, angle bounds, the verifier's tilt bound ``T``
+    and the coordinates as floats, or ``None`` when the cell is too wide for an LP part."""
+    f, k, i, j, X, Y, sub = cell[:7]
+    got = cell_coordinates(ps, (f, k, i, j, Fraction(X), Fraction(Y), sub), C)
+    if got is None:
+        return None
+    pts, sin_hi, omc_hi = got
+    if not 1 - omc_hi > 0:
+        return None
+    T = float_up(sin_hi / (1 - omc_hi))  # the verifier's tilt bound
+    if not T <= float(MAX_TILT) / 2:
+        return None
+    return pts, sin_hi, omc_hi, T, np.array([[float(t) for t in p] for p in pts])
+
+
 def propose(ps, cell, C, method: str, target: float, slack: float, hb: float):
     """An LP cell ``cell + [lp]`` and its exact bound (the verifier's), or ``None`` when the
     cell is too wide or its linear model cannot reach ``target``.
@@ -116,17 +133,10 @@ def propose(ps, cell, C, method: str, target: float, slack: float, hb: float):
     (True, ['center', 'duals', 'h', 'tilt'])
     """
     mc = method == "MC"
-    f, k, i, j, X, Y, sub = cell[:7]
-    got = cell_coordinates(ps, (f, k, i, j, Fraction(X), Fraction(Y), sub), C)
+    got = _coordinates(ps, cell, C)
     if got is None:
         return None
-    pts, sin_hi, omc_hi = got
-    if not 1 - omc_hi > 0:
-        return None
-    T = float_up(sin_hi / (1 - omc_hi))  # the verifier's tilt bound
-    if not T <= float(MAX_TILT) / 2:
-        return None
-    A3 = np.array([[float(t) for t in p] for p in pts])
+    pts, sin_hi, omc_hi, T, A3 = got
     cbar = np.zeros(2)
     for box in (hb, hb * 1e-3):
         r = _solve(A3, cbar, box, T, mc)
@@ -202,3 +212,129 @@ def polish_axis(v, o, a, method: str, k: int = 12):
         if val < best:
             o, a, best = o2, a2, val
     return o, a
+
+
+def _sharp_weights(A3, h, T, mc, tol):
+    """Weights of the sharp sub-boxes split at 0 (:func:`reference.verifier.cylinder_lp.
+    sharp_lower`): for each of the 16 sub-boxes the weights over the points active at 0
+    (within ``tol`` of the largest ``l_i`` / least ``v_j``) that maximise the least over
+    its vertices of ``A_k - Q``, one HiGHS call for the 16 independent blocks.  Returns
+    ``(estimate, duals)`` (floats; the verifier's exact bound decides) or ``None``."""
+    from scipy.optimize import linprog
+    from scipy.sparse import coo_matrix
+    P, w = A3[:, :2], A3[:, 2]
+    m = np.hypot(P[:, 0], P[:, 1])
+    if not m.min() > 0:
+        return None
+    g = P / m[:, None]
+    G = -np.column_stack([g, w[:, None] * g])           # gradient of l_i (and of v_i)
+    out = np.flatnonzero(m >= m.max() - tol)
+    inn = np.zeros(0, int) if mc else np.flatnonzero(m <= m.min() + tol)
+    wmax = float(np.abs(w).max())
+    K = (float(m.max()) + math.sqrt(2) * (h + wmax * T)) / 2
+    half_m = 1 / (2 * float(m.min()))
+    hw = np.array([h, h, T, T])
+    corners = np.array(list(product((0, 1), repeat=4)), float)   # 16 x 4 vertex bits
+    R0 = float(m[out].mean())
+    sc = float(m.max())  # HiGHS sees values relative to the radius (any scale of data)
+    nb = out.size + inn.size + 1                          # variables of one block
+    rows, cols, vals, b_ub, cost = [], [], [], [], np.zeros(16 * nb)
+    eq_r, eq_c = [], []
+    for k in range(16):
+        sgn = np.array([1.0 if k >> b & 1 else -1.0 for b in range(4)])
+        V = corners * sgn * hw                            # the sub-box's 16 vertices
+        tt = (V[:, 2:] ** 2).sum(1)
+        Q = K * tt
+        if not mc:
+            Q = Q + (np.hypot(V[:, 0], V[:, 1]) + wmax * np.sqrt(tt)) ** 2 * half_m
+        Q = Q * (1 + 1e-9) / sc
+        L = ((m[out] - R0)[None, :] + V @ G[out].T) / sc     # 16 x |out|
+        base = k * nb
+        for r in range(16):
+            row = 16 * k + r
+            # t - sum y l(v) + sum z v(v) <= -Q(v)
+            rows += [row] * nb
+            cols += list(range(base, base + nb))
+            vv = [-x for x in L[r]]
+            if not mc:
+                vv += list(((m[inn] - R0) + V[r] @ G[inn].T) / sc)
+            vals += vv + [1.0]
+            b_ub.append(-Q[r])
+        cost[base + nb - 1] = -1.0
+        eq_r += [2 * k] * out.size
+        eq_c += list(range(base, base + out.size))
+        if not mc:
+            eq_r += [2 * k + 1] * inn.size
+            eq_c += list(range(base + out.size, base + out.size + inn.size))
+    A_ub = coo_matrix((vals, (rows, cols)), shape=(256, 16 * nb)).tocsr()
+    n_eq = 16 * (1 if mc else 2)
+    eq_r = [r if not mc else r // 2 for r in eq_r]
+    A_eq = coo_matrix((np.ones(len(eq_r)), (eq_r, eq_c)), shape=(n_eq, 16 * nb)).tocsr()
+    bounds = [(0, None)] * (nb - 1) + [(None, None)]
+    try:
+        res = linprog(cost, A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=np.ones(n_eq),
+                      bounds=bounds * 16, method="highs")
+    except ValueError:
+        return None
+    if res.status != 0:
+        return None
+    s = len(A3)
+    duals, est = [], math.inf
+    for k in range(16):
+        x = np.maximum(res.x[k * nb:(k + 1) * nb], 0)
+        y, z = np.zeros(s), np.zeros(0 if mc else s)
+        y[out] = x[:out.size]
+        if not mc:
+            z[inn] = x[out.size:out.size + inn.size]
+        duals.append([[float(t) for t in y], [float(t) for t in z]])
+        est = min(est, float(res.x[(k + 1) * nb - 1]) * sc)
+    return est + (R0 if mc else 0.0), duals
+
+
+def propose_sharp(ps, cell, C, method: str, target: float, slack: float, R: float):
+    """A cell expanded at the claimed axis (``cell``'s ``X, Y`` the claimed direction's,
+    the LP part's centre the claimed axis point) with a sharp part
+    (:func:`reference.verifier.cylinder_lp.sharp_lower`) and its exact bound, or ``None``
+    when no box size closes it.  ``R``: the claimed radius (sets the box sizes tried).
+
+    Examples
+    --------
+    Twelve points of a unit circle at heights 0 and 2, alternately 1 and 1.01 from the
+    axis (MZ zone 0.01), a cell of about 0.03 rad about ``e_z``:
+
+    >>> from reference.exact.points import PointSet
+    >>> from reference.verifier.circle import slack_of
+    >>> t = np.arange(12) * np.pi / 6
+    >>> r = 1 + 0.01 * (np.arange(12) % 2)
+    >>> ps = PointSet(np.array([[q * np.cos(a), q * np.sin(a), z] for z in (-1.0, 1.0)
+    ...                         for q, a in zip(r, t)]))
+    >>> sl = slack_of(ps.extent(), 0.01)
+    >>> got = propose_sharp(ps, [2, 6, 32, 32, 0.0, 0.0, list(range(24))],
+    ...                     [Fraction(0)] * 3, "MZ", 0.01 - sl, sl, 1.0)
+    >>> got is not None and 0.01 - sl <= got[0], sorted(got[1][7])
+    (True, ['center', 'duals', 'h', 'sharp'])
+    """
+    mc = method == "MC"
+    got = _coordinates(ps, cell, C)
+    if got is None:
+        return None
+    pts, sin_hi, omc_hi, T, A3 = got
+    best = None
+    for rel in (1e-2, 1e-3, 1e-4):
+        h = rel * R
+        sw = _sharp_weights(A3, h, T, mc, slack / 8)
+        if sw is None or sw[0] < target:
+            continue
+        faces = [_solve(A3, np.zeros(2), h, T, mc, fix) for fix in FACES]
+        if any(s is None for s in faces):
+            continue
+        lp = {"center": [0.0, 0.0], "h": float(h),
+              "duals": [[[float(x) for x in s[3]], [float(x) for x in s[4]]]
+                        for s in faces[:1] + faces],
+              "sharp": {"split": [0.0] * 4, "duals": sw[1]}}
+        bound = lp_cell_lower(pts, read_lp(lp, len(pts), mc), sin_hi, omc_hi, target, mc)
+        if best is None or bound > best[0]:
+            best = (bound, list(cell[:7]) + [lp])
+        if bound >= target:
+            break
+    return best
