@@ -269,8 +269,9 @@ def make_cell(ps: PointSet, f, k, i, j, star, sub, Cf, C, t_claim, a, target,
                 best = float(rb), {"ring": ring}
         return best
 
-    if parent_breaks is not None and Tq is not None:
-        # a child cell starts from its parent's cuts: most of them are still needed
+    if parent_breaks is not None and Tq is not None and not sharp:
+        # a child cell starts from its parent's cuts: most of them are still needed (not
+        # next to the claimed direction: the sharp piece needs no cuts near the kink)
         breaks = [b0] + [b for b in parent_breaks if b0 < b < bm] + [bm]
     else:
         breaks = [b for b in _breaks(t0, b0, bm, width=0.04)]

@@ -32,10 +32,13 @@ def _vertices(b, lo, hi, c):
     return grid, max(abs(iv[4][0]), abs(iv[4][1]))
 
 
-def subbox_weights(P, w, h, T, t_lo, t_hi, t_c, V, top, bot, b):
+def subbox_weights(P, w, h, T, t_lo, t_hi, t_c, V, top, bot, b, gaps=None, margin=None):
     """HiGHS on sub-box ``b``: weights ``(y, z)`` over ``top``, ``bot`` maximising the
     least of ``(Phi(v) - Phi(c)) / dist(v, c)`` over the sub-box's vertices ``v`` (floats;
-    the cut ``c = (0, 0, 0, 0, t_c)``).  Returns ``(value, y, z)`` or ``None``.
+    the cut ``c = (0, 0, 0, 0, t_c)``), with ``y.gap_top + z.gap_bot <= margin / 2`` when
+    ``gaps = (gap_top, gap_bot)`` (how far each point is from the extreme at the cut) and
+    ``margin`` (``Phi(c)`` for weights on the extremes) are given.  Returns ``(value, y,
+    z)`` or ``None``.
 
     Examples
     --------
@@ -78,13 +81,17 @@ def subbox_weights(P, w, h, T, t_lo, t_hi, t_c, V, top, bot, b):
     scale = max(float(np.abs(dl).max()), float(np.abs(du).max()), 1e-300)
     # s rho - y.dl + z.du <= cst
     A = np.column_stack([-dl, du, rho]) / scale
+    cst = cst / scale
+    if gaps is not None:
+        A = np.vstack([A, np.concatenate([gaps[0], gaps[1], [0.0]]) / margin])
+        cst = np.append(cst, 0.5)
     Aeq = np.zeros((2, nt + nb + 1))
     Aeq[0, :nt] = 1
     Aeq[1, nt:nt + nb] = 1
     cost = np.zeros(nt + nb + 1)
     cost[-1] = -1
     try:
-        res = linprog(cost, A_ub=A, b_ub=cst / scale, A_eq=Aeq, b_eq=[1, 1],
+        res = linprog(cost, A_ub=A, b_ub=cst, A_eq=Aeq, b_eq=[1, 1],
                       bounds=[(0, None)] * (nt + nb) + [(None, None)], method="highs")
     except ValueError:
         return None
@@ -96,10 +103,19 @@ def subbox_weights(P, w, h, T, t_lo, t_hi, t_c, V, top, bot, b):
 
 def near_contacts(P, w, t_c, tol):
     """Indices within ``tol`` of the largest and of the least ``k = |P| - t_c w`` (the
-    deviations at the cut, divided by ``cos(alpha)``)."""
+    deviations at the cut, divided by ``cos(alpha)``), their gaps to the extreme, and the
+    spread ``max k - min k``: ``(top, bot, (gap_top, gap_bot), spread)``.
+
+    Examples
+    --------
+    >>> near_contacts(np.array([[1.0, 0], [0, 2.0], [3.0, 0]]), np.zeros(3), 0.0, 0.5)[:2]
+    ([2], [0])
+    """
     k = np.hypot(P[:, 0], P[:, 1]) - t_c * w
-    return ([int(i) for i in np.flatnonzero(k >= k.max() - tol)],
-            [int(j) for j in np.flatnonzero(k <= k.min() + tol)])
+    top = np.flatnonzero(k >= k.max() - tol)
+    bot = np.flatnonzero(k <= k.min() + tol)
+    return ([int(i) for i in top], [int(j) for j in bot],
+            (k.max() - k[top], k[bot] - k.min()), float(k.max() - k.min()))
 
 
 def _full(idx, wt, s):
@@ -125,8 +141,9 @@ def sharp_piece(P, w, xyz_q, Tq: Fraction, t_lo: float, t_hi: float, t_c: float,
     tm = max(abs(t_lo), abs(t_hi))
     VR = max(target, 0.0) * math.sqrt(1 + tm * tm * (1 + T * T))
     H = far_estimate(P, w, VR, t_lo, t_hi, T)
-    top, bot = near_contacts(P, w, t_c, 0.25 * slack)
-    if not top or not bot:
+    top, bot, gaps, spread = near_contacts(P, w, t_c, slack)
+    margin = spread - max(target, 0.0) * math.sqrt(1 + t_c * t_c)   # Phi at the cut
+    if not top or not bot or not margin > 0:
         return None
     V = Fraction(max(target, 0.0))
     scale = float(np.abs(P).max()) + 1e-300
@@ -136,7 +153,8 @@ def sharp_piece(P, w, xyz_q, Tq: Fraction, t_lo: float, t_hi: float, t_c: float,
     for h, faces in hs:
         pairs = []
         for b in range(SUBBOXES):
-            got = subbox_weights(P, w, h, T, t_lo, t_hi, t_c, target, top, bot, b)
+            got = subbox_weights(P, w, h, T, t_lo, t_hi, t_c, target, top, bot, b, gaps,
+                                 margin)
             if got is None:
                 break
             pairs.append([_full(top, got[1], s), _full(bot, got[2], s)])
