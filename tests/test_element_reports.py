@@ -8,6 +8,7 @@ nonconformance only if lower > T + U), not from our output."""
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 from html.parser import HTMLParser
@@ -233,8 +234,6 @@ def _cylinder_report(heights):
 
 
 def _axis_labels(page):
-    import re
-
     svg = page[page.index('<svg id="deviation-map"'):]
     return [float(x) for x in re.findall(r'text-anchor="end">([^<]*)</text>', svg)]
 
@@ -259,14 +258,13 @@ def test_cylinder_html_in_headless_chromium(tmp_path):
     out = tmp_path / "c.pdf"
     assert print_in_chromium(page, out) == 0
     info = subprocess.run(["pdfinfo", str(out)], capture_output=True, text=True, check=True)
-    # the content is about 1.5 A4 pages at the circle report's text sizes (docs/cli.md)
-    assert "Pages:           2" in info.stdout
-    import re
+    # the print layout (two-column grid, 7 pt body) fits one A4 page (docs/cli.md)
+    assert re.search(r"^Pages:\s+1$", info.stdout, re.M), info.stdout
 
     box = subprocess.run(["pdftotext", "-bbox", str(out), "-"], capture_output=True,
                          text=True, check=True).stdout
-    # every word inside the page's right margin (14 mm of 210): the references table, its
+    # every word inside the page's right margin (10 mm of 210): the references table, its
     # coordinates at full precision in their own columns, fits the width
     right = [float(x) for x in re.findall(r'xMax="([0-9.]+)"', box)]
-    assert right and max(right) <= (210 - 13) / 25.4 * 72
+    assert right and max(right) <= (210 - 9.5) / 25.4 * 72
     assert "undecided:" in box or "undecided" in box

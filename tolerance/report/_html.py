@@ -8,11 +8,11 @@ from ._circle import (ISO_12181_1, REPORT_SCHEMA, CircleReport, _all_notes,
                       _contacts, _rows)
 from ._decision import DECISION_RULE, UNIT_DEFINITIONS, UNIT_SYMBOLS
 from ._rounding import _ROUNDING_RULE, round_half_even
-from ._roundness import _sentence, evaluation_html
+from ._roundness import _sentence, evaluation_html, polar_html
 from ._text import VERDICT_LEGEND, _computation, _exact_text, rounding_sentence
 
 __all__ = ["to_html", "verification_rows", "verification_note", "provenance_rows",
-           "APPROVAL_ROLES", "page_start", "meta_rows", "approval_section"]
+           "APPROVAL_ROLES", "page_start", "meta_rows", "approval_section", "columns"]
 
 
 def _e(x) -> str:
@@ -20,7 +20,7 @@ def _e(x) -> str:
 
 
 _CSS = """
-@page { size: A4; margin: 14mm 14mm 16mm 14mm; }
+@page { size: A4; margin: 8mm 10mm 8mm 10mm; }
 * { box-sizing: border-box; }
 body { font-family: "DejaVu Sans", Arial, Helvetica, sans-serif; font-size: 8.5pt;
        color: #000; background: #fff; margin: 0 auto; max-width: 190mm; padding: 6mm 0; }
@@ -43,15 +43,37 @@ table.meta th { width: 24mm; white-space: nowrap; }
 ul { margin: 1mm 0; padding-left: 5mm; }
 table.sign { margin-top: 2mm; }
 table.sign td { height: 7mm; border: none; border-bottom: 0.6pt solid #000; }
-table.sign th { border: none; background: none; vertical-align: bottom; font-weight: normal; }
-table.sign td.name { width: 34%; } table.sign td.sig { width: 26%; }
-table.sign td.date { width: 14%; } table.sign th.role { width: 13%; }
+table.sign th { border: none; background: none; vertical-align: bottom; font-weight: normal;
+                white-space: nowrap; }
+table.sign th.role { font-weight: bold; width: 16mm; }
+table.sign th.label { width: 13mm; } table.sign th.dlabel { width: 7mm; }
+table.sign td.date { width: 14mm; } table.sign td.sig { width: 24mm; }
+table.sign .gap { width: 3mm; border: none; }
 .fill { display: inline-block; min-width: 60mm; border-bottom: 0.6pt solid #000; }
-.plots { display: flex; gap: 4mm; align-items: flex-start; flex-wrap: wrap; }
+.plots { display: flex; gap: 1mm 4mm; align-items: flex-start; flex-wrap: wrap; }
 .plots svg { flex: none; }
+svg { overflow: visible; }
 .plot-side { flex: 1; min-width: 60mm; }
-section, tr { page-break-inside: avoid; break-inside: avoid; }
-@media print { body { padding: 0; font-size: 8pt; } }
+.key { white-space: nowrap; margin-right: 2mm; }
+.cols { display: grid; grid-template-columns: minmax(0, 1fr) minmax(0, 1fr);
+        column-gap: 5mm; align-items: start; }
+.cols > .col > section:first-child > h2 { margin-top: 3mm; }
+section, tr, svg, .col > * { page-break-inside: avoid; break-inside: avoid; }
+h2 { page-break-after: avoid; break-after: avoid; }
+@media screen and (max-width: 160mm) { .cols { display: block; } }
+@media print {
+  body { padding: 0; max-width: none; font-size: 7pt; line-height: 1.1;
+         font-family: "DejaVu Sans Condensed", "Arial Narrow", Arial, sans-serif; }
+  h1 { font-size: 11pt; margin-bottom: 1mm; } h1 .small { font-size: 7pt; }
+  h2 { font-size: 8pt; margin: 1.6mm 0 0.5mm 0; padding-bottom: 0.2mm; }
+  .cols > .col > section:first-child > h2 { margin-top: 1.6mm; }
+  p { margin: 0.6mm 0; } ul { margin: 0.6mm 0; padding-left: 4mm; }
+  th, td { padding: 0.1mm 0.8mm; }
+  .mono { font-size: 6.5pt; }
+  .small, .small .mono, td.num .small { font-size: 6.5pt; }
+  table.meta th { width: 19mm; }
+  table.sign { margin-top: 1mm; } table.sign td { height: 6mm; }
+}
 """
 
 
@@ -102,20 +124,37 @@ def meta_rows(meta) -> list[str]:
 
 
 def approval_section() -> list[str]:
-    """The signature lines (:data:`APPROVAL_ROLES`: name, signature, date) and the end of
-    the page.
+    """The signature lines (:data:`APPROVAL_ROLES` side by side, each with its name,
+    signature and date) and the end of the page.
 
     Examples
     --------
     >>> lines = approval_section()
-    >>> lines[1], lines[-1], sum("Signature" in x for x in lines)
+    >>> lines[1], lines[-1], sum(x.count("Signature") for x in lines)
     ('<h2>Approval</h2>', '</html>', 3)
     """
-    return (["<section>", "<h2>Approval</h2>", '<table class="sign">']
-            + [f'<tr><th class="role">{_e(role)}</th><td class="name"></td><th>Signature</th>'
-               '<td class="sig"></td><th>Date</th><td class="date"></td></tr>'
-               for role in APPROVAL_ROLES]
-            + ["</table>", "</section>", "</body>", "</html>"])
+    gap = '<td class="gap"></td>'
+    names = gap.join(f'<th class="role">{_e(role)}</th><td class="name" colspan="3"></td>'
+                     for role in APPROVAL_ROLES)
+    signs = gap.join('<th class="label">Signature</th><td class="sig"></td>'
+                     '<th class="dlabel">Date</th><td class="date"></td>'
+                     for _ in APPROVAL_ROLES)
+    return ['<section id="approval">', "<h2>Approval</h2>", '<table class="sign">',
+            f"<tr>{names}</tr>", f"<tr>{signs}</tr>", "</table>", "</section>", "</body>",
+            "</html>"]
+
+
+def columns(left, right) -> list[str]:
+    """Two columns side by side (a CSS grid; one column on a narrow screen): the lines
+    of the sections ``left`` and ``right``, kept in reading order (left, then right).
+
+    Examples
+    --------
+    >>> columns(["<section>a</section>"], ["<section>b</section>"])[:3]
+    ['<div class="cols">', '<div class="col">', '<section>a</section>']
+    """
+    return (['<div class="cols">', '<div class="col">', *left, "</div>", '<div class="col">',
+             *right, "</div>", "</div>"])
 
 
 def points_text(report: CircleReport) -> str:
@@ -264,6 +303,31 @@ def _decision_section(report: CircleReport, w) -> None:
     w("</section>")
 
 
+#: the most characters of the references table's numbers (centre, radius, RONt) that fit
+#: one column of the printed page's grid (DejaVu Sans Mono at 7 pt: 1.49 mm a character)
+_COLUMN_DIGITS = 32
+
+
+def _narrow(rows) -> bool:
+    """Whether the references table of ``rows`` (:func:`_rows`) fits one column of the
+    printed page's grid: two centre coordinates and at most :data:`_COLUMN_DIGITS`
+    characters of numbers a row (the MZC's radius cell is "inner" or "outer" and one
+    radius).
+
+    Examples
+    --------
+    >>> _narrow([("MZC", ("0.0356", "-0.0529"), "0.9960 / 1.0045", "0.0085", "certified")])
+    True
+    >>> _narrow([("MCC", ("39.99916", "-12.00016", "7.00021"), "6.0001", "0.0021", "n/a")])
+    False
+    """
+    def width(radius):
+        return max(len(r) + 6 * (" / " in radius) for r in radius.split(" / "))
+
+    return all(len(xyz) == 2 and sum(map(len, xyz)) + width(radius) + len(ront)
+               <= _COLUMN_DIGITS for _, xyz, radius, ront, _ in rows)
+
+
 def to_html(report: CircleReport) -> str:
     """A self-contained, printable HTML report (no scripts, no external files).
 
@@ -302,8 +366,7 @@ def to_html(report: CircleReport) -> str:
     title = "Roundness evaluation report"
     out += page_start(title, report.source)
     w(f"<h1>{_e(title)} <span class='small'>ISO 12181-1:2011 reference circles and "
-      "RONt; each zone checked by a solver-free verifier (the computation verdicts below "
-      "concern the points, not the part)</span></h1>")
+      "RONt; each zone checked by a solver-free verifier</span></h1>")
 
     w('<table class="meta" id="header">')
     pts = _e(points_text(report))
@@ -324,6 +387,8 @@ def to_html(report: CircleReport) -> str:
           + "</ul>")
         w("</section>")
 
+    refs: list[str] = []
+    w = refs.append
     w("<section>")
     w("<h2>Reference circles</h2>")
     w('<table id="references">')
@@ -346,13 +411,17 @@ def to_html(report: CircleReport) -> str:
           f'<td class="{_e(verdict.split()[0])}">{_e(verdict)}</td></tr>')
     w("</table>")
     w(f'<p class="small" id="verdict-legend">{_e(_sentence(VERDICT_LEGEND))}.</p>')
-    w('<p class="small" id="rounding">' + _e(_sentence(rounding_sentence(report))) + ". " +
-      f"RONt (ISO 12181-1:2011, {ISO_12181_1['RONt'][1]}): r_outer \u2212 r_inner, the width "
-      "of the thinnest annulus about the reference centre that holds every point.</p>")
+    narrow = _narrow(_rows(report))
+    plot, chart = polar_html(report, 52.0 if narrow else 46.0)
+    w('<p class="small" id="rounding">' + _e(_sentence(rounding_sentence(report))) + "."
+      + ("" if plot else  # else the parameters' definition says it
+         f" RONt (ISO 12181-1:2011, {ISO_12181_1['RONt'][1]}): r_outer \u2212 r_inner, the "
+         "width of the thinnest annulus about the reference centre that holds every point.")
+      + "</p>")
     w("</section>")
-    _decision_section(report, w)
-    evaluation_html(report, w)
-
+    left: list[str] = []
+    _decision_section(report, left.append)
+    w = left.append
     contacts = _contacts(report)
     if contacts:
         by_ref: dict[str, list[str]] = {}
@@ -369,6 +438,17 @@ def to_html(report: CircleReport) -> str:
           + "<br><span class='small'>0-based indices into the points in input order "
           "(point numbers counted from 1 in parentheses).</span></p>")
         w("</section>")
+    # the printed page's grid: the references, the decision and the contacts beside the
+    # polar plot and the harmonics; a references table too wide for a column spans the
+    # page, the decision and the contacts beside the polar plot, the harmonics below
+    if not plot:
+        out += refs + left
+    elif narrow:
+        out += columns(refs + left, plot + chart)
+    else:
+        out += refs + columns(left, plot) + chart
+    w = out.append
+    evaluation_html(report, w)
 
     w("<section>")
     w("<h2>Verification</h2>")

@@ -11,7 +11,7 @@ from reference import Verdict
 from ._decision import UNIT_SYMBOLS, convert
 
 __all__ = ["parameter_rows", "evaluation_lines", "evaluation_json", "evaluation_html",
-           "PARAMETERS_DEFINITION", "FILTER_STANDARD", "FILTER_DEFAULT"]
+           "polar_html", "PARAMETERS_DEFINITION", "FILTER_STANDARD", "FILTER_DEFAULT"]
 
 PARAMETERS_DEFINITION = (
     "ISO 12181-1:2011, 3.2.2-3.2.5, about each reference circle's own centre: "
@@ -196,9 +196,8 @@ def _sentence(text: str) -> str:
 
 
 def evaluation_html(report, w) -> None:
-    """The HTML sections: parameters, filter, polar plot, harmonics."""
-    from ._plot import harmonics_svg, polar_geometry, polar_svg, LEGEND, STYLES
-
+    """The HTML section of the ISO 12181-1 parameters and the filter (without an
+    evaluation: the filter statement alone); :func:`polar_html` draws the plots."""
     rows = parameter_rows(report)
     if not rows:
         w(f'<p class="small" id="filter">{_e(_sentence(_filter_sentence(report)))}.</p>')
@@ -215,19 +214,24 @@ def evaluation_html(report, w) -> None:
           + "".join(f'<td class="num">{_e(v)}</td>' for v in vals)
           + f'<td class="{cls} small">{_e(status)}</td></tr>')
     w("</table>")
-    w(f'<p class="small">{_e(PARAMETERS_DEFINITION)}. "Certified" is about the computation '
-      "(the zone is minimal for these points), never about the part.")
-    w("</p>")
+    w(f'<p class="small">{_e(PARAMETERS_DEFINITION)}.</p>')
     w(f'<p class="small" id="filter">{_e(_sentence(_filter_sentence(report)))}.</p>')
     w("</section>")
+
+
+def polar_html(report, size_mm: float = 52.0) -> tuple[list[str], list[str]]:
+    """The HTML of the polar plot (with the section's heading) and of the harmonic chart
+    with the legend, for two cells of the printed page's grid (the polar plot
+    ``size_mm`` wide); both empty without an evaluation."""
+    from ._plot import harmonics_svg, polar_geometry, polar_svg, LEGEND, STYLES
+
+    if not parameter_rows(report):
+        return [], []
     geom = polar_geometry(report)
-    hsvg = harmonics_svg(report, width_mm=100.0, height_mm=38.0)
-    w('<section><h2>Polar plot' + (" and harmonics" if hsvg else "") + "</h2>")
-    w('<div class="plots">')
-    w(polar_svg(geom, report, size_mm=68.0))
-    w('<div class="plot-side">')
-    if hsvg:
-        w(hsvg)
+    hsvg = harmonics_svg(report, width_mm=86.0, height_mm=27.0)
+    plot = ['<section id="polar"><h2>Polar plot' + (" and harmonics" if hsvg else "")
+            + "</h2>", polar_svg(geom, report, size_mm=size_mm), "</section>"]
+    chart = ['<section id="harmonics"><div class="plots">'] + ([hsvg] if hsvg else [])
     present = {"profile"} | {label for label, _ in geom.circles}
     if geom.filtered is not None:
         present.add("filtered")
@@ -237,16 +241,15 @@ def evaluation_html(report, w) -> None:
             continue
         col, _, dash = STYLES[key]
         style = "dashed" if dash else "solid"
-        items.append(f'<span style="display:inline-block; width:6mm; vertical-align:middle; '
-                     f'border-top:1.5px {style} {col}"></span>&nbsp;{_e(text)}')
-    items.append('<span style="color:#1f5fbf">\u25cf MZC outer contacts, '
+        items.append(f'<span class="key"><span style="display:inline-block; width:6mm; '
+                     f'vertical-align:middle; border-top:1.5px {style} {col}"></span>&nbsp;'
+                     f"{_e(text)}</span>")
+    items.append('<span class="key" style="color:#1f5fbf">\u25cf MZC outer contacts, '
                  "\u25cb inner contacts</span>")
-    w('<p class="small" id="legend">' + "<br>".join(items)
-      + "<br>The radial deviation about the LSC centre is magnified, the angle true; each "
-      "reference circle is drawn through its exact deviation along every ray from the LSC "
-      "centre.")
     h = _harmonics_sentence(report)
-    if h:
-        w(f" {_e(h[0].upper() + h[1:])}.")
-    w("</p></div></div>")
-    w("</section>")
+    chart.append('<p class="small plot-side" id="legend">' + " ".join(items)
+                 + "<br>The radial deviation about the LSC centre is magnified, the angle "
+                 "true; each reference circle is drawn through its exact deviation along "
+                 "every ray from the LSC centre." + (f" {_e(_sentence(h))}." if h else "")
+                 + "</p>")
+    return plot, chart + ["</div></section>"]
