@@ -90,6 +90,13 @@ can only lower the bound).
    tau)``), convexity in ``delta`` is used only for a fixed ``(tau, t')``, and the far
    offsets are excluded with the tilt's terms.  No rotation is paid: the loss is quadratic
    in the cell's angle.  A cell's pieces are all of this kind or none.
+8. *Sharp pieces* (a kind of tilt piece, :mod:`reference.verifier.cone_sharp`, where the
+   proof is written out).  The tilt piece's remainders kept pointwise and convex (the
+   AM-GM sum, ``1/n >= 1 - |tau|^2/2``, ``sqrt(1 + t^2) <= sqrt(1 + t'^2) + tm^2 |tau|^2 /
+   2``), the box cut at a point into 32 sub-boxes, each with its own weights: the
+   function to keep ``>= 0`` is concave in ``(delta, tau)`` and in ``t'``, so it is checked
+   at the sub-boxes' vertices; passing proves ``W >= V`` on the box, nothing lost at the
+   cut.
 
 Every step is exact rational arithmetic on the exact input except ``sqrt`` (rational
 bounds, outward) and the final rounding down.  ``certified`` iff ``upper - lower <= slack``
