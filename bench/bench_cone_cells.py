@@ -3,7 +3,8 @@
 For each cell budget: ``reference.minimum_zone_cone(P, max_cells=N)`` end to end (LS start,
 SLP, branch and bound with tilt pieces, the verifier's check), its CPU time and that time
 over ONE numpy pass over the data (``x*n0 + y*n1 + z*n2``, bench/_baseline.py, measured in
-the same run, CPU clock), the proved bracket and ``lower / upper``.
+the same run, CPU clock), the proved bracket, ``lower / upper`` and the cells used (fewer
+than the budget when every cell reached the target: ``certified``).
 
 The data: the constructed cone of tests/test_cone_mz.py (``two_cones(w=1e-3, seed=1)``: 65
 points, 30 degrees, ``r0 = 10``, length 20, ``W <= 1e-3``) and, with ``--nist``, the NIST
@@ -40,7 +41,7 @@ def main(argv=None):
     set_clock("cpu")
     reference.minimum_zone_cone(_cases(False)[0][1], max_cells=3)  # warm-up: imports
     print(f"{'data':28s} {'cells':>5s} {'CPU s':>7s} {'x pass':>10s} {'lower':>12s} "
-          f"{'upper':>12s} {'low/up':>7s} verdict")
+          f"{'upper':>12s} {'low/up':>7s} {'used':>5s} verdict")
     for name, P in _cases(args.nist):
         tb = baseline_seconds(P)
         for n in args.cells:
@@ -49,7 +50,7 @@ def main(argv=None):
             dt = time.process_time() - t
             lo, up = r.bounds
             print(f"{name:28s} {n:5d} {dt:7.1f} {dt / tb:10.3g} {lo:12.6g} {up:12.6g} "
-                  f"{lo / up:7.4f} {r.verdict.value}", flush=True)
+                  f"{lo / up:7.4f} {r.nit:5d} {r.verdict.value}", flush=True)
 
 
 if __name__ == "__main__":

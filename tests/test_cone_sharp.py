@@ -253,3 +253,12 @@ def test_tampered_claims_are_never_certified(certified):
     for forged in (narrowed, moved):
         v = verify(Certificate.from_json(json.dumps(forged)), ps)
         assert v.verdict is not Verdict.CERTIFIED, v.reason
+
+
+def test_more_sharp_pieces_than_the_limit_are_undecided():
+    from reference.verifier.cone_cells import MAX_SHARP_PIECES, read_cells
+    breaks = [-1.0 + k / 8 for k in range(17)]
+    cells = [[2, 5, k, 0, 0.0, 0.0, [0, 1], breaks, [_piece()] * 16]
+             for k in range(MAX_SHARP_PIECES // 16 + 1)]
+    got, why = read_cells({"cells": cells}, 5)
+    assert got is None and "sharp pieces" in why

@@ -48,6 +48,10 @@ RING_BUDGET = 20_000_000
 MAX_PIECES_TOTAL = 4000
 
 
+#: most sharp pieces over all cells (each checks 32 x 32 vertices in rationals)
+MAX_SHARP_PIECES = 400
+
+
 def read_cone_cell(c, n: int):
     """``(face, level, i, j, X, Y, subset, breaks, pieces)`` from a witness cell ``[face,
     level, i, j, X, Y, subset, breaks, pieces]``: ``breaks`` strictly increasing numbers
@@ -379,6 +383,9 @@ def read_cells(wit, n):
         return None, f"the ring pieces ask for {rings} units of work (limit {RING_BUDGET})"
     if total > MAX_PIECES_TOTAL:
         return None, f"{total} t-pieces: more than the verifier's limit of {MAX_PIECES_TOTAL}"
+    sharp = sum(p[0] == "sharp" for c in out for p in c[8])
+    if sharp > MAX_SHARP_PIECES:
+        return None, f"{sharp} sharp pieces: more than the verifier's limit of {MAX_SHARP_PIECES}"
     gap = covers_faces([c[:4] for c in out])
     if gap is not None:
         return None, f"the cells do not cover every axis direction: {gap} is missing"
