@@ -44,7 +44,7 @@ from ._flat_report import (FlatReport, _check_digits, _length, decision_section,
                            provenance_section, report_header_lines, verification_section,
                            warnings_section, wrap_lines)
 from ._flat_report import _decision_rows as _flat_decision_rows, _to_json as _flat_to_json
-from ._html import APPROVAL_ROLES, _e, approval_section, page_start
+from ._html import APPROVAL_ROLES, _e, approval_section, columns, page_start
 from ._meta import check_meta
 from ._text import meta_lines
 
@@ -528,7 +528,7 @@ def _svg(report, data, W=180.0, H=62.0) -> str:
     span = hi - lo if hi > lo else 1.0
     y0, y1 = float(y.min()), float(y.max())
     ys = y1 - y0 if y1 > y0 else 1.0
-    L, R, T, B = 16.0, 30.0, 4.0, 12.0
+    L, R, T, B = 16.0, 23.0, 4.0, 12.0
     pw, ph = W - L - R, H - T - B
 
     def X(v):
@@ -652,24 +652,26 @@ def _to_html(report: ElementReport) -> str:
       "brackets, unrounded, under Verification.</p>")
     w("</section>")
 
-    if report.decision is not None:
-        out += decision_section(report.decision, form, _decision_rows(report, symbols=True),
-                                _rule(report))
-
+    left = [] if report.decision is None else decision_section(
+        report.decision, form, _decision_rows(report, symbols=True), _rule(report))
+    # the printed page's grid: the decision and the contacts beside the deviation map
+    # (without a decision the map spans the page)
     data = _plot_data(report)
-    w('<section id="plot">')
-    w("<h2>Deviation map</h2>")
+    plot = ['<section id="plot">', "<h2>Deviation map</h2>"]
     if data is None:
-        w('<p class="small">No plot: no evaluated reference with finite deviations.</p>')
+        plot.append('<p class="small">No plot: no evaluated reference with finite '
+                    "deviations.</p>")
     else:
-        w(_svg(report, data))
-        w(f'<p class="small">{_e(_caption(report, data[0]))}</p>')
+        plot += [_svg(report, data, *((92.0, 56.0) if left else (180.0, 62.0))),
+                 f'<p class="small">{_e(_caption(report, data[0]))}</p>']
     cont = contacts_text(doc["references"])
-    if cont:
-        w('<p id="contacts"><b>Contact points</b> <span class="mono">' + _e("; ".join(cont))
-          + "</span> <span class='small'>(0-based indices into the points in input "
-          "order)</span></p>")
-    w("</section>")
+    contacts = ['<p id="contacts"><b>Contact points</b> <span class="mono">'
+                + _e("; ".join(cont)) + "</span> <span class='small'>(0-based indices into "
+                "the points in input order)</span></p>"] if cont else []
+    if left:
+        out += columns(left + contacts, plot + ["</section>"])
+    else:
+        out += plot + contacts + ["</section>"]
 
     out += verification_section(
         doc["references"], "Bracket: the verifier's rigorous bounds, rounded outward, shown "
