@@ -110,7 +110,8 @@ def near_optimum(P, method, level):
 
 def honest_sharp(pts, h, T, mc):
     A3 = np.array([[float(t) for t in p] for p in pts])
-    got = _sharp_weights(A3, h, T, mc, math.inf)
+    # the solver's weights on the points within 1e-9 of the extremes about the fitted axis
+    got = _sharp_weights(A3, h, T, mc, 1e-9 * float(np.abs(A3[:, :2]).max()))
     assert got is not None
     return {"split": [0.0] * 4, "duals": got[1]}
 

@@ -99,6 +99,7 @@ import math
 
 from reference._errors import CertificateFormatError
 from reference.exact.numbers import float_down, float_up, sqrt_bounds
+from reference.verifier.cylinder_cells import _float_up, _up, _up_square
 from reference.verifier.flat_claims import claim_number
 
 
@@ -118,9 +119,14 @@ FACES = ((0, 1), (0, -1), (1, 1), (1, -1))
 SUBBOXES = 16
 
 
+_ZERO = Fraction(0)
+
+
 def _num(x, what):
     # every value of an LP part is valid whatever it is (it can only weaken the bound), so
     # it is rounded to a float: a 4096-digit rational costs no more than a float
+    if type(x) is float and math.isfinite(x):  # the common case, as claim_number does it
+        return Fraction(x) if x else _ZERO
     return Fraction(float(claim_number(x, what)))
 
 
@@ -274,38 +280,73 @@ def sharp_lower(ell, ups, P, h, T, sharp, mc: bool):
     >>> 0.99 < b < 1
     True
     """
+    try:
+        return _sharp(ell, ups, P, h, T, sharp, mc)
+    except (OverflowError, ZeroDivisionError, ValueError):
+        return None
+
+
+def _dyadic(terms, hw, up: bool):
+    """Affine functions with float coefficients bounding the exact ``terms`` on the box of
+    half-widths ``hw``: below (``up`` false) or above.  Each gradient component ``G_b`` is
+    rounded to the nearest float ``G~_b`` (``|G_b - G~_b| <= |G~_b| 2^-53 + 2^-1074``), the
+    error over the box, ``sum_b |G_b - G~_b| hw_b``, bounded in floats rounded upwards and
+    moved into the constant, which is rounded outward: ``l(theta) >= c~ + G~.theta`` on the
+    box.  (The rationals of the weighted sums then have power-of-two denominators.)"""
+    out = []
+    for t in terms:
+        if t is None:
+            out.append(None)
+            continue
+        G = [float(x) for x in t[1]]
+        e = 0.0
+        for gb, b in zip(G, hw):
+            e = _up(e + _up(_up(abs(gb) * 2.0 ** -53 + 2.0 ** -1074) * float(b)))
+        c = float_up(t[0] + Fraction(e)) if up else float_down(t[0] - Fraction(e))
+        out.append((Fraction(c), tuple(Fraction(gb) for gb in G)))
+    return out
+
+
+def _sharp(ell, ups, P, h, T, sharp, mc):
     split, duals = sharp
     hw = (h, h, T, T)
     c = [min(max(x, -b), b) for x, b in zip(split, hw)]
     grid = [(-b, ck, b) for b, ck in zip(hw, c)]
-    pmax = max(sqrt_bounds(x * x + y * y)[1] for x, y, _ in P)
-    wmax = max(abs(w) for _, _, w in P)
-    K = (pmax + SQRT2_HI * h + wmax * SQRT2_HI * T) / 2
+    # the constants of Q, as floats rounded upwards (Q is subtracted: an upper bound)
+    s2 = float_up(SQRT2_HI)
+    pmax = max(_norm_up(x, y) for x, y, _ in P)
+    wmax = max(_float_up(abs(w)) for _, _, w in P)
+    K = _up(_up(_up(pmax + _up(s2 * float(h))) + _up(wmax * _up(s2 * float(T)))) / 2)
     if not mc:
         ms = [u[2] for u in ups if u is not None]
         if not ms:
             return None
-        half_m = 1 / (2 * min(ms))
+        half_m = _up(0.5 / float(min(ms)))
     Qs = {}
 
     def Q(t):
         if t not in Qs:
-            tt = t[2] * t[2] + t[3] * t[3]
-            val = K * tt
+            t0, t1, t2, t3 = (abs(float(x)) for x in t)
+            tt = _up(_up_square(t2) + _up_square(t3))
+            val = _up(K * tt)
             if not mc:
-                nd = sqrt_bounds(t[0] * t[0] + t[1] * t[1])[1]
-                val += (nd + wmax * sqrt_bounds(tt)[1]) ** 2 * half_m
-            Qs[t] = val
+                sq = _up(_norm_up(t0, t1) + _up(wmax * _up(math.sqrt(tt))))
+                val = _up(val + _up(_up_square(sq) * half_m))
+            if not math.isfinite(val):
+                raise OverflowError("Q beyond the float range")
+            Qs[t] = Fraction(val)
         return Qs[t]
 
+    lows = _dyadic(ell, hw, False)
+    highs = None if mc else _dyadic([u[:2] if u is not None else None for u in ups], hw, True)
     best = None
     for k, (yw, zw) in enumerate(duals):
-        a = _affine(ell, yw)
+        a = _affine(lows, yw)
         if a is None:
             return None
         if not mc:
-            b = _affine([u[:2] if u is not None else (0, (0, 0, 0, 0)) for u in ups],
-                        [z if u is not None else 0 for z, u in zip(zw, ups)])
+            b = _affine([u or (0, (0, 0, 0, 0)) for u in highs],
+                        [z if u is not None else 0 for z, u in zip(zw, highs)])
             if b is None:
                 return None
             a = (a[0] - b[0], [p - q for p, q in zip(a[1], b[1])])
@@ -316,6 +357,12 @@ def sharp_lower(ell, ups, P, h, T, sharp, mc: bool):
             val = a0 + sum(gb * tb for gb, tb in zip(g, t) if gb) - Q(t)
             best = val if best is None else min(best, val)
     return best
+
+
+def _norm_up(x, y) -> float:
+    """A float ``>= sqrt(x^2 + y^2)`` of rationals or floats (each operation rounded, then
+    one step up)."""
+    return _up(math.sqrt(_up(_up_square(_float_up(abs(x))) + _up_square(_float_up(abs(y))))))
 
 
 def _far_offset(pts, V, T):

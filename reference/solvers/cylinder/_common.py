@@ -420,6 +420,7 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
     rho_pool = float(np.sqrt(((v[pool] - of) ** 2).sum(axis=1)).max())
     X_star, Y_star = _stereo(a)
     u_star = stereo_direction(Fraction(X_star), Fraction(Y_star))
+    uf_star = np.array([float(t) for t in u_star])
     sharp_fail = [math.inf]
 
     def evaluate(f, k, i, j):
@@ -448,8 +449,11 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
                 return lb, cell
         # a cell near the claimed direction: expanded at the claimed axis, with sharp
         # sub-boxes (a failure at one angle skips the cells at least that far)
-        ang = cell_angle(u_star, cell_corners(f, k, i, j))
-        if ang is not None and float(ang[0]) < min(SHARP_MAX_SIN, sharp_fail[0]):
+        reach = min(SHARP_MAX_SIN, sharp_fail[0])
+        near_star = math.acos(min(abs(float(u @ uf_star)), 1.0)) < math.asin(
+            min(sin_d, 1.0)) + 2 * reach  # in floats first: the exact angle costs more
+        ang = cell_angle(u_star, cell_corners(f, k, i, j)) if near_star else None
+        if ang is not None and float(ang[0]) < reach:
             got = propose_sharp(ps, [f, k, i, j, X_star, Y_star, lp_sub], C, method, target,
                                 slack, r_max)
             if got is not None and got[0] >= target:

@@ -216,12 +216,15 @@ def polish_axis(v, o, a, method: str, k: int = 12):
 
 def _sharp_weights(A3, h, T, mc, tol):
     """Weights of the sharp sub-boxes split at 0 (:func:`reference.verifier.cylinder_lp.
-    sharp_lower`): for each of the 16 sub-boxes the weights over the points active at 0
-    (within ``tol`` of the largest ``l_i`` / least ``v_j``) that maximise the least over
-    its vertices of ``A_k - Q``, one HiGHS call for the 16 independent blocks.  Returns
-    ``(estimate, duals)`` (floats; the verifier's exact bound decides) or ``None``."""
+    sharp_lower`) over the points active at 0 (within ``tol`` of the largest ``l_i`` /
+    least ``v_j``), so that every ``A_k(0)`` is the model's value at 0 whatever the
+    weights: for each of the 16 sub-boxes the weights maximising the least growth margin
+    ``A_k(v) - A_k(0) - Q(v)`` over its vertices ``v != 0`` (scaled to the growth terms,
+    so that HiGHS' tolerances are relative to them), one HiGHS call for the 16
+    independent blocks.  Returns ``(estimate, duals)`` (floats: the value at 0 plus the
+    least margin if negative; the verifier's exact bound decides) or ``None``."""
     from scipy.optimize import linprog
-    from scipy.sparse import coo_matrix
+    from scipy.sparse import block_diag
     P, w = A3[:, :2], A3[:, 2]
     m = np.hypot(P[:, 0], P[:, 1])
     if not m.min() > 0:
@@ -234,52 +237,40 @@ def _sharp_weights(A3, h, T, mc, tol):
     K = (float(m.max()) + math.sqrt(2) * (h + wmax * T)) / 2
     half_m = 1 / (2 * float(m.min()))
     hw = np.array([h, h, T, T])
-    corners = np.array(list(product((0, 1), repeat=4)), float)   # 16 x 4 vertex bits
-    R0 = float(m[out].mean())
-    sc = float(m.max())  # HiGHS sees values relative to the radius (any scale of data)
+    corners = np.array(list(product((0, 1), repeat=4)), float)[1:]   # the 15 vertices != 0
     nb = out.size + inn.size + 1                          # variables of one block
-    rows, cols, vals, b_ub, cost = [], [], [], [], np.zeros(16 * nb)
-    eq_r, eq_c = [], []
+    blocks, b_ub = [], []
     for k in range(16):
         sgn = np.array([1.0 if k >> b & 1 else -1.0 for b in range(4)])
-        V = corners * sgn * hw                            # the sub-box's 16 vertices
+        V = corners * sgn * hw
         tt = (V[:, 2:] ** 2).sum(1)
         Q = K * tt
         if not mc:
             Q = Q + (np.hypot(V[:, 0], V[:, 1]) + wmax * np.sqrt(tt)) ** 2 * half_m
-        Q = Q * (1 + 1e-9) / sc
-        L = ((m[out] - R0)[None, :] + V @ G[out].T) / sc     # 16 x |out|
-        base = k * nb
-        for r in range(16):
-            row = 16 * k + r
-            # t - sum y l(v) + sum z v(v) <= -Q(v)
-            rows += [row] * nb
-            cols += list(range(base, base + nb))
-            vv = [-x for x in L[r]]
-            if not mc:
-                vv += list(((m[inn] - R0) + V[r] @ G[inn].T) / sc)
-            vals += vv + [1.0]
-            b_ub.append(-Q[r])
-        cost[base + nb - 1] = -1.0
-        eq_r += [2 * k] * out.size
-        eq_c += list(range(base, base + out.size))
+        # t - sum y_i G_i.v + sum z_j G_j.v <= -Q(v)
+        blocks.append(np.hstack([-(V @ G[out].T), V @ G[inn].T, np.ones((15, 1))]))
+        b_ub.append(-Q * (1 + 1e-9))
+    sc = max(max(float(np.abs(B[:, :-1]).max()) for B in blocks), 1e-300)
+    # rows divided by sc, t in units of sc
+    A_ub = block_diag([B / np.array([sc] * (nb - 1) + [1.0]) for B in blocks], format="csr")
+    b_ub = np.concatenate(b_ub) / sc
+    eq = np.zeros((16 * (1 if mc else 2), 16 * nb))
+    for k in range(16):
+        eq[k * (1 if mc else 2), k * nb:k * nb + out.size] = 1
         if not mc:
-            eq_r += [2 * k + 1] * inn.size
-            eq_c += list(range(base + out.size, base + out.size + inn.size))
-    A_ub = coo_matrix((vals, (rows, cols)), shape=(256, 16 * nb)).tocsr()
-    n_eq = 16 * (1 if mc else 2)
-    eq_r = [r if not mc else r // 2 for r in eq_r]
-    A_eq = coo_matrix((np.ones(len(eq_r)), (eq_r, eq_c)), shape=(n_eq, 16 * nb)).tocsr()
-    bounds = [(0, None)] * (nb - 1) + [(None, None)]
+            eq[2 * k + 1, k * nb + out.size:k * nb + nb - 1] = 1
+    cost = np.zeros(16 * nb)
+    cost[nb - 1::nb] = -1.0
+    bounds = ([(0, None)] * (nb - 1) + [(None, None)]) * 16
     try:
-        res = linprog(cost, A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=np.ones(n_eq),
-                      bounds=bounds * 16, method="highs")
+        res = linprog(cost, A_ub=A_ub, b_ub=b_ub, A_eq=eq, b_eq=np.ones(len(eq)),
+                      bounds=bounds, method="highs")
     except ValueError:
         return None
     if res.status != 0:
         return None
     s = len(A3)
-    duals, est = [], math.inf
+    duals, margin = [], math.inf
     for k in range(16):
         x = np.maximum(res.x[k * nb:(k + 1) * nb], 0)
         y, z = np.zeros(s), np.zeros(0 if mc else s)
@@ -287,8 +278,9 @@ def _sharp_weights(A3, h, T, mc, tol):
         if not mc:
             z[inn] = x[out.size:out.size + inn.size]
         duals.append([[float(t) for t in y], [float(t) for t in z]])
-        est = min(est, float(res.x[(k + 1) * nb - 1]) * sc)
-    return est + (R0 if mc else 0.0), duals
+        margin = min(margin, float(res.x[(k + 1) * nb - 1]) * sc)
+    value0 = float(m[out].max()) - (0.0 if mc else float(m[inn].min()))
+    return value0 + min(margin, 0.0), duals
 
 
 def propose_sharp(ps, cell, C, method: str, target: float, slack: float, R: float):
