@@ -77,15 +77,21 @@ certificate's split point ``c`` (clipped into the box) cuts the box into 16 sub-
 ``[-hw_b, c_b]``; together they cover the box); each has weights ``y, z >= 0`` (normalised),
 so ``max_i l_i - min_j v_j >= A_k = sum y_i l_i - sum z_j v_j`` (affine) and ``W >= A_k -
 Q``, a concave function: its minimum over ``B_k`` is at one of the 16 vertices of ``B_k``.
-The bound is the least over the sub-boxes and their vertices of ``A_k - Q_hi`` (``Q_hi``
-from upper bounds of the two norms, ``sqrt_bounds``), exact.  It holds for every axis of
-the cell with ``|delta|_inf <= h``: that is what ``lam - E(1)`` bounds.  Near a sharp
-minimum of the model at ``c ~ 0`` each ``A_k`` grows linearly away from ``c`` and beats the
-quadratic ``Q``, where ``lam - E(1)`` loses ``~ R T^2 / 2`` at once.
+The bound is the least over the sub-boxes and their vertices of ``A_k - Q_hi``, exact
+except for two outward roundings that keep the rationals small: ``Q_hi >= Q`` in floats
+rounded upwards (every operand an upper bound, every ``+ * / sqrt`` of nonnegative
+numbers one step up), and ``A_k`` built on float-coefficient affine functions ``l~_i <=
+l_i``, ``v~_j >= v_j`` on the box (each gradient component rounded to the nearest float,
+its error ``<= |G~| 2^-53 + 2^-1074`` times the half-width moved into the constant, which
+is rounded outward; :func:`_dyadic`).  It holds for every axis of the cell with
+``|delta|_inf <= h``: that is what ``lam - E(1)`` bounds.  Near a sharp minimum of the
+model at ``c ~ 0`` each ``A_k`` grows linearly away from ``c`` and beats the quadratic
+``Q``, where ``lam - E(1)`` loses ``~ R T^2 / 2`` at once.
 
 **The cell's bound** (MZ) is ``min(max(lam - E(1), sharp), g(1), g(H/h), V)``; (MC)
-``min(max(lam, sharp), mb)`` when ``mb >= F0``.  Bounds over the subset are bounds for all the points (a subset needs no wider
-zone, no larger cylinder; the far-offset pairs are data points).  ``-inf`` (no bound) when
+``min(max(lam, sharp), mb)`` when ``mb >= F0``.  Bounds over the subset are bounds for all
+the points (a subset needs no wider zone, no larger cylinder; the far-offset pairs are
+data points).  ``-inf`` (no bound) when
 the cell is too wide (``T > 1/8``), a sector has no pair with ``gamma > 0``, or a number
 leaves the float range.
 """

@@ -208,7 +208,7 @@ def fit_axis(v, method: str, *, pool: int = FIT_POOL, rounds: int = 8):
         return o, a, d, z
     # a first fit on an even sample, so that the pool about its axis holds the extremes
     sample = v[::max(1, n // (8 * pool))]
-    o, a = slp(sample, o, a, method, iters=40, active=150, tol=1e-9)
+    o, a = slp(sample, o, a, method, iters=40, active=150, tol=1e-6)
     d, z = distances(v, o, a)
     idx = np.unique(np.concatenate([_extreme_order(-d, pool), _extreme_order(-z, 8),
                                     _extreme_order(z, 8)]

@@ -312,7 +312,7 @@ def propose_sharp(ps, cell, C, method: str, target: float, slack: float, R: floa
         return None
     pts, sin_hi, omc_hi, T, A3 = got
     best = None
-    for rel in (1e-2, 1e-3, 1e-4):
+    for rel in (1e-4, 1e-5, 1e-3):  # smaller boxes: a smaller Q; larger: faces clear
         h = rel * R
         sw = _sharp_weights(A3, h, T, mc, slack / 8)
         if sw is None or sw[0] < target:
