@@ -311,15 +311,19 @@ def propose_sharp(ps, cell, C, method: str, target: float, slack: float, R: floa
     if got is None:
         return None
     pts, sin_hi, omc_hi, T, A3 = got
-    best = None
-    for rel in (1e-4, 1e-5, 1e-3):  # smaller boxes: a smaller Q; larger: faces clear
-        h = rel * R
+    best, e, seen = None, -4, set()
+    # a smaller box has a smaller Q (the sharp part), a larger one clears the faces' g(1):
+    # from 1e-4 of the radius, down when the sharp estimate fails, up when the rest does
+    while -7 <= e <= -1 and e not in seen:
+        seen.add(e)
+        h = 10.0 ** e * R
         sw = _sharp_weights(A3, h, T, mc, slack / 8)
         if sw is None or sw[0] < target:
+            e -= 1
             continue
         faces = [_solve(A3, np.zeros(2), h, T, mc, fix) for fix in FACES]
         if any(s is None for s in faces):
-            continue
+            break
         lp = {"center": [0.0, 0.0], "h": float(h),
               "duals": [[[float(x) for x in s[3]], [float(x) for x in s[4]]]
                         for s in faces[:1] + faces],
@@ -329,4 +333,5 @@ def propose_sharp(ps, cell, C, method: str, target: float, slack: float, R: floa
             best = (bound, list(cell[:7]) + [lp])
         if bound >= target:
             break
+        e += 1
     return best
