@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 import reference
+import tolerance
 from reference import Verdict, Verification
 from reference.solvers.results3d import CylinderResult
 from tests.cli_helpers import run, write
@@ -245,6 +246,45 @@ def test_deviation_map_ticks_are_round_values():
     assert _axis_labels(page) == [-4.0, -2.0, 0.0, 2.0, 4.0]
     # every point at one height (a ring): no round step resolves it, the ends are shown
     assert _axis_labels(_cylinder_report(np.full(12, 1e17)).to_html()) == [1e17, 1e17]
+
+
+def _cone_report():
+    """A cone of apex angle 40 degrees (50 points, as in tests/test_cli_elements.py) with
+    a limit and a metadata entry."""
+    rng = np.random.default_rng(3)
+    t, h = rng.uniform(0, 2 * np.pi, 50), rng.uniform(0, 5, 50)
+    r = 2.0 + h * np.tan(np.radians(20))
+    return tolerance.conicity(np.c_[r * np.cos(t), r * np.sin(t), h], tolerance="0.01",
+                              meta={"operator": "X"})
+
+
+def test_element_html_grid_without_a_browser(sphere_report):
+    """The decision and the contacts in the first column of the printed page's grid, the
+    deviation map in the second; without a decision the map spans the page."""
+    page = sphere_report.to_html()
+    grid = page[page.index('<div class="cols">'):page.index("<h2>Verification</h2>")]
+    first, second = grid.split('<div class="col">')[1:3]
+    assert "<h2>Decision on the MZ sphericity</h2>" in first and 'id="contacts"' in first
+    assert 'id="deviation-map"' in second and 'width="92.0mm"' in second
+    assert "@media print" in page and "<script" not in page
+    pts = reference.validate_points([[str(c) for c in p] for p in _SPHERE], dim=3)
+    plain = element_full_report("sphere", pts, {"MZ": reference.minimum_zone_sphere(pts)})
+    assert 'class="cols"' not in plain.to_html() and 'width="180.0mm"' in plain.to_html()
+
+
+def test_element_html_prints_on_one_page_in_chromium(tmp_path, sphere_report):
+    from tests.cli_helpers import print_in_chromium
+
+    if shutil.which("chromium") is None or shutil.which("pdfinfo") is None:
+        pytest.skip("chromium or pdfinfo not installed (Debian packages chromium, "
+                    "poppler-utils)")
+    for name, rep in (("sphere", sphere_report), ("cone", _cone_report())):
+        page = tmp_path / f"{name}.html"
+        page.write_text(rep.to_html(), encoding="utf-8")
+        assert print_in_chromium(page, tmp_path / f"{name}.pdf") == 0
+        info = subprocess.run(["pdfinfo", str(tmp_path / f"{name}.pdf")],
+                              capture_output=True, text=True, check=True).stdout
+        assert re.search(r"^Pages:\s+1$", info, re.M), (name, info)
 
 
 def test_cylinder_html_in_headless_chromium(tmp_path):

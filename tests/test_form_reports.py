@@ -276,14 +276,17 @@ def test_html_in_headless_chromium(tmp_path):
     if shutil.which("chromium") is None or shutil.which("pdftoppm") is None:
         pytest.skip("chromium or pdftoppm not installed (Debian packages chromium, "
                     "poppler-utils)")
-    page = tmp_path / "plane.html"
-    page.write_text(tolerance.flatness(twist_rows(), tolerance="0.02").to_html(),
-                    encoding="utf-8")
-    out = tmp_path / "plane.pdf"
-    assert print_in_chromium(page, out) == 0 and out.stat().st_size > 1000
-    subprocess.run(["pdftoppm", "-r", "30", "-png", str(out), str(tmp_path / "p")], check=True)
-    pages = sorted(tmp_path.glob("p-*.png"))
-    assert 1 <= len(pages) <= 2
+    # one A4 page each (the print CSS of the roundness report: docs/cli.md)
+    for name, rep in (("plane", tolerance.flatness(twist_rows(), tolerance="0.02")),
+                      ("line", tolerance.straightness(zone_line_rows()[0], tolerance="0.02",
+                                                      meta={"operator": "X"}))):
+        page = tmp_path / f"{name}.html"
+        page.write_text(rep.to_html(), encoding="utf-8")
+        out = tmp_path / f"{name}.pdf"
+        assert print_in_chromium(page, out) == 0 and out.stat().st_size > 1000
+        subprocess.run(["pdftoppm", "-r", "30", "-png", str(out), str(tmp_path / name)],
+                       check=True)
+        assert len(sorted(tmp_path.glob(f"{name}-*.png"))) == 1, name
 
 
 # ---------------------------------------------------------------- command line

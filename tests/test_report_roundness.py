@@ -8,6 +8,7 @@ import dataclasses
 import io
 import json
 import math
+import re
 import shutil
 import subprocess
 
@@ -15,6 +16,7 @@ import numpy as np
 import pytest
 
 import reference
+import tolerance
 from reference import Verdict
 from tolerance.filters import ALPHA, evaluate_roundness
 from tolerance.report import REFERENCES, circle_report, to_html, to_json, to_pdf, to_text
@@ -284,15 +286,53 @@ def test_polar_plot_of_a_partial_arc_and_of_a_perfect_circle():
     assert to_pdf(rep).startswith(b"%PDF-")
 
 
+def _print_rules(page: str) -> dict[str, str]:
+    """The declarations of the page's ``@media print`` block, by selector."""
+    block = page[page.index("@media print {"):]
+    block = block[:block.index("\n}\n")]
+    return {sel.strip(): decl for sel, decl in re.findall(r"([^{}]+)\{([^{}]*)\}",
+                                                         block[len("@media print {"):])}
+
+
+def test_html_print_layout_without_a_browser():
+    """The print CSS (A4, type no smaller than 7 pt body and 6.5 pt small text) and the
+    page's grid: references, decision and contacts in the first column, the plots in the
+    second; a references table too wide for a column (3-D centres) spans the page."""
+    rep = tolerance.roundness(tolerance.load_example("jywe1999"), tolerance="0.01",
+                              harmonics=8)
+    page = rep.to_html()
+    assert "@page { size: A4;" in page and "<script" not in page
+    rules = _print_rules(page)
+    sizes = [float(x) for decl in rules.values()
+             for x in re.findall(r"font-size: ([0-9.]+)pt", decl)]
+    assert min(sizes) >= 6.5 and "font-size: 7pt" in rules["body"]
+    grid = page[page.index('<div class="cols">'):]
+    first, second = grid.split('<div class="col">')[1:3]
+    for heading in ("Reference circles", "Decision on the MZC RONt", "Contact points"):
+        assert f"<h2>{heading}</h2>" in first
+    assert 'id="polar-plot"' in second and 'id="harmonics"' in second
+    assert "<h2>Verification</h2>" not in grid[:grid.index('id="harmonics"')]
+    t = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+    tilted = tolerance.roundness(np.c_[5 * np.cos(t), 5 * np.sin(t), 0.5 * np.cos(t)]).to_html()
+    assert tilted.index('id="references"') < tilted.index('<div class="cols">')
+
+
 @pytest.mark.skipif(shutil.which("chromium") is None,
                     reason="headless Chromium (Debian package chromium) is not installed")
-def test_html_prints_in_a_real_browser(capsys, tmp_path):
-    """Chromium renders the page and prints it to at most two A4 pages."""
-    page = tmp_path / "r.html"
+def test_html_prints_on_one_page_in_a_real_browser(capsys, tmp_path):
+    """Chromium prints the acceptance report (a decision, harmonics) and a circle measured
+    in space (3-D centres at full precision) on one A4 page each."""
+    page, tilted = tmp_path / "r.html", tmp_path / "t.html"
     assert run(capsys, "circle", "--example", "jywe1999", "--tolerance", "0.01",
-               "--harmonics", "8", "--html", str(page))[0] == 0
-    pdf = tmp_path / "print.pdf"
-    assert print_in_chromium(page, pdf) == 0
-    reader, text = _pdf_text(pdf.read_bytes())
-    assert 1 <= len(reader.pages) <= 2
-    assert "Polar plot and harmonics" in text and "conformance proved" in text
+               "--harmonics", "8", "--meta", "operator=A. Smith", "--html", str(page))[0] == 0
+    t = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    r = 6 + 1e-3 * np.cos(3 * t)
+    pts = np.c_[40 + r * np.cos(t), -12 + r * np.sin(t), 7 + 0.3 * r * np.cos(t)]
+    tilted.write_text(tolerance.roundness(pts, tolerance="0.01").to_html(), encoding="utf-8")
+    for html_file in (page, tilted):
+        pdf = html_file.with_suffix(".pdf")
+        assert print_in_chromium(html_file, pdf) == 0
+        reader, text = _pdf_text(pdf.read_bytes())
+        assert len(reader.pages) == 1, html_file.name
+        assert "Approval" in text and "conformance proved" in text
+    assert "Polar plot and harmonics" in _pdf_text(page.with_suffix(".pdf").read_bytes())[1]

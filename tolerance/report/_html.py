@@ -65,14 +65,15 @@ h2 { page-break-after: avoid; break-after: avoid; }
   body { padding: 0; max-width: none; font-size: 7pt; line-height: 1.1;
          font-family: "DejaVu Sans Condensed", "Arial Narrow", Arial, sans-serif; }
   h1 { font-size: 11pt; margin-bottom: 1mm; } h1 .small { font-size: 7pt; }
-  h2 { font-size: 8pt; margin: 1.6mm 0 0.5mm 0; padding-bottom: 0.2mm; }
-  .cols > .col > section:first-child > h2 { margin-top: 1.6mm; }
+  h2 { font-size: 8pt; margin: 1.3mm 0 0.5mm 0; padding-bottom: 0.1mm; }
+  .cols > .col > section:first-child > h2 { margin-top: 1.3mm; }
   p { margin: 0.6mm 0; } ul { margin: 0.6mm 0; padding-left: 4mm; }
   th, td { padding: 0.1mm 0.8mm; }
   .mono { font-size: 6.5pt; }
   .small, .small .mono, td.num .small { font-size: 6.5pt; }
+  p.small { line-height: 1.06; }
   table.meta th { width: 19mm; }
-  table.sign { margin-top: 1mm; } table.sign td { height: 6mm; }
+  table.sign { margin-top: 0; } table.sign td { height: 5mm; }
 }
 """
 
@@ -220,9 +221,10 @@ def verification_rows(report: CircleReport) -> list[tuple[str, ...]]:
     return rows
 
 
-def verification_note(report: CircleReport) -> str:
+def verification_note(report: CircleReport, solver_free: bool = True) -> str:
     """The sentence under the verification table: what the bracket is, the unit, the
-    arithmetic.
+    arithmetic (and, with ``solver_free``, that the verifier calls no solver: the HTML
+    page says so in its title and legend).
 
     Examples
     --------
@@ -235,8 +237,8 @@ def verification_note(report: CircleReport) -> str:
     text = ("Bracket: the verifier's rigorous bounds on the optimal value (RONt for MZC, the "
             "radius for MCC and MIC), rounded outward, shown unrounded, in "
             f"{UNIT_SYMBOLS[report.units]}, the unit of the input (a certificate is about the "
-            "data as given). The verifier calls no solver and decides every comparison on "
-            "the input exactly as given.")
+            "data as given)." + (" The verifier calls no solver and decides every comparison "
+                                 "on the input exactly as given." if solver_free else ""))
     if len(arithmetic) == 1:
         text += f" Arithmetic: {arithmetic[0]}."
     return text
@@ -412,7 +414,7 @@ def to_html(report: CircleReport) -> str:
     w("</table>")
     w(f'<p class="small" id="verdict-legend">{_e(_sentence(VERDICT_LEGEND))}.</p>')
     narrow = _narrow(_rows(report))
-    plot, chart = polar_html(report, 52.0 if narrow else 46.0)
+    plot, chart = polar_html(report, 48.0 if narrow else 46.0)
     w('<p class="small" id="rounding">' + _e(_sentence(rounding_sentence(report))) + "."
       + ("" if plot else  # else the parameters' definition says it
          f" RONt (ISO 12181-1:2011, {ISO_12181_1['RONt'][1]}): r_outer \u2212 r_inner, the "
@@ -436,7 +438,7 @@ def to_html(report: CircleReport) -> str:
         w('<p id="contacts">' + " &nbsp;\u00b7&nbsp; ".join(
             f"<b>{_e(name)}</b> " + "; ".join(parts) for name, parts in by_ref.items())
           + "<br><span class='small'>0-based indices into the points in input order "
-          "(point numbers counted from 1 in parentheses).</span></p>")
+          "(point numbers from 1 in parentheses).</span></p>")
         w("</section>")
     # the printed page's grid: the references, the decision and the contacts beside the
     # polar plot and the harmonics; a references table too wide for a column spans the
@@ -465,7 +467,7 @@ def to_html(report: CircleReport) -> str:
     if not rows:
         w("<tr><td colspan='4'>no certificate was issued</td></tr>")
     w("</table>")
-    w(f'<p class="small">{_e(verification_note(report))}</p>')
+    w(f'<p class="small">{_e(verification_note(report, solver_free=False))}</p>')
     w("</section>")
 
     notes = _all_notes(report)

@@ -228,7 +228,7 @@ def polar_html(report, size_mm: float = 52.0) -> tuple[list[str], list[str]]:
     if not parameter_rows(report):
         return [], []
     geom = polar_geometry(report)
-    hsvg = harmonics_svg(report, width_mm=86.0, height_mm=27.0)
+    hsvg = harmonics_svg(report, width_mm=86.0, height_mm=25.0)
     plot = ['<section id="polar"><h2>Polar plot' + (" and harmonics" if hsvg else "")
             + "</h2>", polar_svg(geom, report, size_mm=size_mm), "</section>"]
     chart = ['<section id="harmonics"><div class="plots">'] + ([hsvg] if hsvg else [])
