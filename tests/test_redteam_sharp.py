@@ -109,11 +109,13 @@ def exact3(a):
 
 # ------------------------------------------------------------------ the LP adversaries
 
-def _lp(cost, A, b, eq, n_free_last=True):
+def _lp(cost, A, b, eq, free=0, cap=None):
+    """HiGHS: the last variable free, the ``free`` before it in ``[0, cap]``, the others
+    ``>= 0``; returns (the last variable, the others)."""
     nv = A.shape[1]
     r = linprog(cost, A_ub=A, b_ub=b, A_eq=eq, b_eq=np.ones(len(eq)),
-                bounds=[(0, None)] * (nv - 1) + [(None, None)], method="highs",
-                options=HIGHS)
+                bounds=[(0, None)] * (nv - 1 - free) + [(0, cap)] * free + [(None, None)],
+                method="highs", options=HIGHS)
     assert r.status == 0, r.message
     return float(r.x[-1]), np.maximum(r.x[:-1], 0.0)
 
@@ -217,7 +219,8 @@ def mi_best(pts, H, T, rows, split):
         cost = np.zeros(s + K + 1)
         cost[-1] = 1
         v, x = _lp(cost, np.hstack([(Phi - P0) / sc, S.reshape(len(V_), K) / sc,
-                                    -np.ones((len(V_), 1))]), np.full(len(V_), -P0 / sc), eq)
+                                    -np.ones((len(V_), 1))]), np.full(len(V_), -P0 / sc), eq,
+                  free=K, cap=1e3)   # a sub-box outside a half-plane has no bound below
         best = max(best, v * sc)
         lam = tuple(F(float(t)) for t in x[:s])
         lams.append(lam if sum(lam) > 0 else (F(1),) * s)
@@ -287,3 +290,90 @@ def test_cone_sharp_passes_only_for_a_target_the_box_has():
     assert sharp_holds(*args, F(0)) and sharp_holds(*args, F(V * (1 - 1e-6)))
     for V2 in (truth * (1 + 1e-7), 2 * truth, MAX):
         assert not sharp_holds(*args, F(V2))
+
+
+# ------------------------------------------------------------------ cylinder MZ / MC sharp
+
+def _cylinder_case(seed):
+    """A small noisy cylinder (or bore) in the frame of an axis near ``z``, sometimes with a
+    point near the axis (small ``m``), and a box of any size."""
+    rng = np.random.default_rng(seed)
+    s = int(rng.integers(5, 11))
+    R = 10 ** rng.uniform(-1, 1)
+    z = rng.uniform(-1, 1, s) * R * 10 ** rng.uniform(-1, 1)
+    phi = rng.uniform(0, 2 * np.pi, s)
+    r = R * (1 + rng.normal(0, 10 ** rng.uniform(-6, -1), s))
+    pts = np.round(np.column_stack([r * np.cos(phi), r * np.sin(phi), z]), 9)
+    if seed % 3 == 2:
+        pts[0, :2] *= 10 ** rng.uniform(-6, -1)
+    return rng, pts, R * 10 ** rng.uniform(-7, -0.5), 10 ** rng.uniform(-7, -0.9)
+
+
+@pytest.mark.parametrize("seed, mc", [(0, False), (1, False), (2, False), (4, False),
+                                      (3, True), (5, True), (8, True)])
+def test_cylinder_best_sharp_duals_stay_below_the_sampled_truth(seed, mc):
+    rng, pts, h, T = _cylinder_case(seed)
+    hw = [h, h, T, T]
+    truth = box_min(lambda X: (lambda r: r.max(1) - (0.0 if mc else r.min(1)))(
+        axis_distances(pts, X)), [-x for x in hw], hw, rng)
+    ex = exact3(pts)
+    P, ell, ups = _linear_model(ex, F(0), F(0))
+    tol = 1e-9 * truth + 1e-13 * float(np.abs(pts).max())
+    tight = -math.inf
+    for cut in ([0.0] * 4, [x * rng.uniform(-1, 1) for x in hw],
+                [x * rng.choice([-1, 1]) for x in hw], list(rng.normal(0, 1e3, 4))):
+        best, sharp = cylinder_best(pts, h, T, cut, mc)
+        assert best <= truth + tol, (cut, best, truth)
+        got = sharp_lower(ell, ups, P, F(h), F(T), sharp, mc)
+        assert got is not None and float(got) <= truth + tol, (cut, got, truth)
+        assert abs(float(got) - best) <= 1e-6 * truth + tol     # the float model is the code's
+        tight = max(tight, float(got) / truth)
+    assert tight > 0.5, tight
+
+
+# ------------------------------------------------------------------ cylinder MI sharp
+
+def _mi_case(seed):
+    """A small noisy bore about ``z`` in its frame, a box, and the region's 16 half-planes
+    ``g_k . delta <= b_k`` (cutting the box on most seeds, absent on the others)."""
+    rng = np.random.default_rng(seed)
+    s = int(rng.integers(4, 11))
+    R = 10 ** rng.uniform(-1, 1)
+    z = rng.uniform(-1, 1, s) * R * 10 ** rng.uniform(-1, 1)
+    phi = rng.uniform(0, 2 * np.pi, s)
+    r = R * (1 + rng.normal(0, 10 ** rng.uniform(-6, -1), s))
+    pts = np.round(np.column_stack([r * np.cos(phi), r * np.sin(phi), z]), 9)
+    H, T = R * 10 ** rng.uniform(-7, -0.5), 10 ** rng.uniform(-7, -0.9)
+    ang = 2 * np.pi * np.arange(16) / 16
+    G = np.column_stack([np.cos(ang), np.sin(ang)])
+    b = H * rng.uniform(0.2, 3, 16) if seed % 4 else np.full(16, 1e300)
+    return rng, pts, H, T, G, b
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3, 5, 6])
+def test_mi_best_sharp_weights_stay_above_the_sampled_least_distance(seed):
+    rng, pts, H, T, G, b = _mi_case(seed)
+    hw = [H, H, T, T]
+    rows = [(F(float(bk)), (F(float(-gx)), F(float(-gy)))) for bk, (gx, gy) in zip(b, G)
+            if bk < 1e300]
+    rows_f = [(float(r0), (float(g[0]), float(g[1]))) for r0, g in rows]
+
+    def neg_least(X):   # the largest least distance over the feasible part of the box
+        feas = (X[:, :2] @ G.T <= b[None, :]).all(1)
+        return np.where(feas, -axis_distances(pts, X).min(1), 1e300)
+    truth = -box_min(neg_least, [-x for x in hw], hw, rng)
+    assert truth > 0
+    ex = [((F(float(p[0])), F(float(p[1]))), F(float(p[2]))) for p in pts]
+    tol = 1e-9 * truth + 1e-13 * float(np.abs(pts).max())
+    loose = math.inf
+    for split in ([0.0] * 4, [x * rng.uniform(-1, 1) for x in hw],
+                  [x * rng.choice([-1, 1]) for x in hw]):
+        best, sharp = mi_best(pts, H, T, rows_f, split)
+        assert best >= truth - tol, (split, best, truth)
+        got = sharp_box_upper(ex, F(H), F(T), rows, sharp)
+        assert got is not None and float(got) >= truth - tol, (split, got, truth)
+        loose = min(loose, float(got) / truth)
+    # beyond the box the split gives no bound (the sub-boxes would not cover the box)
+    assert sharp_box_upper(ex, F(H), F(T), rows, (tuple(F(2 * x) for x in hw),)
+                           + sharp[1:]) is None
+    assert loose < 1.01, loose   # the adversary has power: within 1 % of the truth
