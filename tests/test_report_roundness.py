@@ -306,7 +306,7 @@ def test_html_print_layout_without_a_browser():
     sizes = [float(x) for decl in rules.values()
              for x in re.findall(r"font-size: ([0-9.]+)pt", decl)]
     assert min(sizes) >= 6.5 and "font-size: 7pt" in rules["body"]
-    grid = page[page.index('<div class="cols">'):]
+    grid = page[page.index('<div class="cols print-only">'):]
     first, second = grid.split('<div class="col">')[1:3]
     for heading in ("Reference circles", "Decision on the MZC RONt", "Contact points"):
         assert f"<h2>{heading}</h2>" in first
@@ -314,7 +314,7 @@ def test_html_print_layout_without_a_browser():
     assert "<h2>Verification</h2>" not in grid[:grid.index('id="harmonics"')]
     t = np.linspace(0, 2 * np.pi, 12, endpoint=False)
     tilted = tolerance.roundness(np.c_[5 * np.cos(t), 5 * np.sin(t), 0.5 * np.cos(t)]).to_html()
-    assert tilted.index('id="references"') < tilted.index('<div class="cols">')
+    assert tilted.index('id="references"') < tilted.index('<div class="cols print-only">')
 
 
 @pytest.mark.skipif(shutil.which("chromium") is None,

@@ -61,6 +61,7 @@ svg { overflow: visible; }
 section, tr, svg, .col > * { page-break-inside: avoid; break-inside: avoid; }
 h2 { page-break-after: avoid; break-after: avoid; }
 @media screen and (max-width: 160mm) { .cols { display: block; } }
+@media screen { .cols.print-only { display: block; } }
 @media print {
   body { padding: 0; max-width: none; font-size: 7pt; line-height: 1.1;
          font-family: "DejaVu Sans Condensed", "Arial Narrow", Arial, sans-serif; }
@@ -145,17 +146,20 @@ def approval_section() -> list[str]:
             "</html>"]
 
 
-def columns(left, right) -> list[str]:
-    """Two columns side by side (a CSS grid; one column on a narrow screen): the lines
-    of the sections ``left`` and ``right``, kept in reading order (left, then right).
+def columns(left, right, screen: bool = True) -> list[str]:
+    """Two columns side by side (a CSS grid; one column on a narrow screen, and on every
+    screen unless ``screen``): the lines of the sections ``left`` and ``right``, kept in
+    reading order (left, then right).
 
     Examples
     --------
     >>> columns(["<section>a</section>"], ["<section>b</section>"])[:3]
     ['<div class="cols">', '<div class="col">', '<section>a</section>']
+    >>> columns([], [], screen=False)[0]
+    '<div class="cols print-only">'
     """
-    return (['<div class="cols">', '<div class="col">', *left, "</div>", '<div class="col">',
-             *right, "</div>", "</div>"])
+    return ([f'<div class="cols{"" if screen else " print-only"}">', '<div class="col">',
+             *left, "</div>", '<div class="col">', *right, "</div>", "</div>"])
 
 
 def points_text(report: CircleReport) -> str:
@@ -442,13 +446,15 @@ def to_html(report: CircleReport) -> str:
         w("</section>")
     # the printed page's grid: the references, the decision and the contacts beside the
     # polar plot and the harmonics; a references table too wide for a column spans the
-    # page, the decision and the contacts beside the polar plot, the harmonics below
+    # page, the decision and the contacts beside the polar plot, the harmonics below.
+    # On screen one column (the references table's numbers at the screen's size need
+    # more than a column)
     if not plot:
         out += refs + left
     elif narrow:
-        out += columns(refs + left, plot + chart)
+        out += columns(refs + left, plot + chart, screen=False)
     else:
-        out += refs + columns(left, plot) + chart
+        out += refs + columns(left, plot, screen=False) + chart
     w = out.append
     evaluation_html(report, w)
 
