@@ -294,16 +294,23 @@ def test_cone_sharp_passes_only_for_a_target_the_box_has():
 
 # ------------------------------------------------------------------ cylinder MZ / MC sharp
 
-def _cylinder_case(seed):
-    """A small noisy cylinder (or bore) in the frame of an axis near ``z``, sometimes with a
-    point near the axis (small ``m``), and a box of any size."""
-    rng = np.random.default_rng(seed)
-    s = int(rng.integers(5, 11))
+def _ring(rng, s):
+    """``s`` points within a random relative form of a random radius ``R`` about ``z``,
+    over a random length: ``(R, points)``."""
     R = 10 ** rng.uniform(-1, 1)
     z = rng.uniform(-1, 1, s) * R * 10 ** rng.uniform(-1, 1)
     phi = rng.uniform(0, 2 * np.pi, s)
     r = R * (1 + rng.normal(0, 10 ** rng.uniform(-6, -1), s))
     pts = np.round(np.column_stack([r * np.cos(phi), r * np.sin(phi), z]), 9)
+    return R, pts
+
+
+def _cylinder_case(seed):
+    """A small noisy cylinder (or bore) in the frame of an axis near ``z``, sometimes with a
+    point near the axis (small ``m``), and a box of any size."""
+    rng = np.random.default_rng(seed)
+    s = int(rng.integers(5, 11))
+    R, pts = _ring(rng, s)
     if seed % 3 == 2:
         pts[0, :2] *= 10 ** rng.uniform(-6, -1)
     return rng, pts, R * 10 ** rng.uniform(-7, -0.5), 10 ** rng.uniform(-7, -0.9)
@@ -338,11 +345,7 @@ def _mi_case(seed):
     ``g_k . delta <= b_k`` (cutting the box on most seeds, absent on the others)."""
     rng = np.random.default_rng(seed)
     s = int(rng.integers(4, 11))
-    R = 10 ** rng.uniform(-1, 1)
-    z = rng.uniform(-1, 1, s) * R * 10 ** rng.uniform(-1, 1)
-    phi = rng.uniform(0, 2 * np.pi, s)
-    r = R * (1 + rng.normal(0, 10 ** rng.uniform(-6, -1), s))
-    pts = np.round(np.column_stack([r * np.cos(phi), r * np.sin(phi), z]), 9)
+    R, pts = _ring(rng, s)
     H, T = R * 10 ** rng.uniform(-7, -0.5), 10 ** rng.uniform(-7, -0.9)
     ang = 2 * np.pi * np.arange(16) / 16
     G = np.column_stack([np.cos(ang), np.sin(ang)])
