@@ -39,9 +39,10 @@ def minimum_zone_cone(points, *, max_cells: int = 3,
     ``upper`` the width of the stated zone (which holds every point, decided exactly) and
     ``lower`` a bound no cone beats (direction cells with pieces in ``tan(alpha)``).
     ``verdict`` is ``certified`` only when ``upper - lower`` is within the slack ``1e-12
-    min(w, D) + 64 u D``; expect ``undecided`` and a proved bracket (docs/cones.md: with
-    the cells' tilt pieces, second order in the direction, the lower bound is positive from
-    a few hundred cells).
+    min(w, D) + 64 u D``, else ``undecided`` with the proved bracket (docs/cones.md: the
+    cells next to the claimed direction carry sharp pieces, which lose nothing at the
+    claimed cone, so a sharp optimum closes once every cell far from it reaches the
+    target, a few hundred cells).
 
     Parameters
     ----------
@@ -50,9 +51,8 @@ def minimum_zone_cone(points, *, max_cells: int = 3,
     max_cells : int
         Most direction cells of the branch and bound (the lower bound's time knob).  The
         default 3 (the three cube faces as they are) gives the verified zone and a lower
-        bound of 0 in about a second; 48 or more run the branch and bound (about 0.3 s a
-        cell; on the 30-degree test cone of docs/cones.md 300 cells prove 93 % of the
-        upper bound).
+        bound of 0 in about a second; 48 or more run the branch and bound (about 0.4 s a
+        cell; the 30-degree test cone of docs/cones.md is certified with 285 cells).
     time_budget : float, optional
         Seconds at most for the branch and bound (``None``: no limit, so that the result
         depends on the data and ``max_cells`` only).
