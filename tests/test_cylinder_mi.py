@@ -266,7 +266,7 @@ def test_a_contact_dropped_from_the_subsets_opens_the_bracket(one):
                 k = c[6].index(contact)
                 del c[6][k]
                 if len(c) == 8:
-                    for wts in c[7]["weights"]:
+                    for wts in c[7]["weights"] + c[7].get("sharp", {}).get("weights", []):
                         del wts[k]
                         if not sum(wts) > 0:  # any weights are valid: uniform ones
                             wts[:] = [1.0] * len(wts)

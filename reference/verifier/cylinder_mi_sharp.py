@@ -12,7 +12,10 @@ from collections.abc import Mapping
 from fractions import Fraction
 import math
 
+import numpy as np
+
 from reference._errors import CertificateFormatError
+from reference.exact.interval import Interval
 from reference.verifier.flat_claims import claim_number
 
 
@@ -23,9 +26,12 @@ SUBBOXES = 16
 
 
 def _numbers(seq, n: int, what: str, nonneg: bool):
+    """``n`` certificate numbers rounded to floats (a finite float is its own value: the
+    fast path of :func:`claim_number`, which reads and checks everything else)."""
     if isinstance(seq, (str, bytes)) or not hasattr(seq, "__len__") or len(seq) != n:
         raise CertificateFormatError(f"MI sharp part {what}: {n} numbers expected")
-    out = tuple(Fraction(float(claim_number(x, f"MI sharp {what}"))) for x in seq)
+    out = tuple(x if type(x) is float and math.isfinite(x)
+                else float(claim_number(x, f"MI sharp {what}")) for x in seq)
     if nonneg and any(x < 0 for x in out):
         raise CertificateFormatError(f"MI sharp part {what} must be >= 0")
     return out
@@ -41,7 +47,7 @@ def read_sharp(obj, s: int, K: int):
     --------
     >>> sp, w, mu = read_sharp({"split": [0, 0, 1e-3, 0], "weights": [[1, 0]] * 16}, 2, 16)
     >>> sp[2] == Fraction(1e-3), w[5], sum(mu[0])
-    (True, (Fraction(1, 1), Fraction(0, 1)), Fraction(0, 1))
+    (True, (1.0, 0.0), 0.0)
     >>> try:
     ...     read_sharp({"split": [0, 0, 0, 0], "weights": [[0, 0]] * 16}, 2, 16)
     ... except CertificateFormatError as exc:
@@ -53,12 +59,12 @@ def read_sharp(obj, s: int, K: int):
     if not isinstance(obj, Mapping):
         raise CertificateFormatError("an MI cell's sharp part is a mapping {split, weights"
                                      "[, region]}")
-    split = _numbers(obj.get("split"), 4, "split", False)
+    split = tuple(Fraction(x) for x in _numbers(obj.get("split"), 4, "split", False))
     lists = []
     for name, n in (("weights", s), ("region", K)):
         got = obj.get(name)
         if got is None and name == "region":
-            lists.append(((Fraction(0),) * K,) * SUBBOXES)
+            lists.append(((0.0,) * K,) * SUBBOXES)
             continue
         if isinstance(got, (str, bytes)) or not hasattr(got, "__len__") or len(got) != SUBBOXES:
             raise CertificateFormatError(f"MI sharp part {name}: {SUBBOXES} lists expected")
@@ -69,7 +75,7 @@ def read_sharp(obj, s: int, K: int):
 
 
 def sharp_box_upper(pts, H: Fraction, T: Fraction, rows, sharp):
-    """Upper bound (a rational, exact) of ``min_S d(p_i, L)`` over every axis ``L`` of an
+    """Upper bound (a float, as a rational) of ``min_S d(p_i, L)`` over every axis ``L`` of an
     LP cell whose offset and tilt are in the box ``|delta|_inf <= H``, ``|tau|_inf <= T``
     and whose trace is in the region; ``None`` when the split point is outside the box or
     a distance ``m_i`` is not positive (no bound: the caller keeps its other one).
@@ -104,7 +110,10 @@ def sharp_box_upper(pts, H: Fraction, T: Fraction, rows, sharp):
     so its maximum over the box ``B_b`` (the hull of its 16 vertices) is at a vertex; the
     region is not needed for that step (the bound holds on the feasible part of ``B_b``
     because it holds on all of it).  The result is the largest value over the 16 sub-boxes'
-    vertices, in exact rationals.  No cell-wide remainder: at the split ``Phi_b(x*) =
+    vertices, each evaluated in outward-rounded interval arithmetic
+    (:class:`reference.exact.interval.Interval`) from enclosures of the exact ``P'_i``,
+    ``w_i``, the region's offsets and the sides of the sub-boxes (the weights and ``m_i``
+    are floats, exact); the upper end of the largest is returned.  No cell-wide remainder: at the split ``Phi_b(x*) =
     sum lam_i (|P'_i|^2 + m_i^2) / (2 m_i Lam) + ...``, which is ``min_S rho_i(x*)`` when
     the weights sit on the nearest points and ``m_i = |P'_i|``, and a sharp optimum's
     linear decrease outweighs the quadratic term on every other vertex of a box of about
@@ -120,52 +129,70 @@ def sharp_box_upper(pts, H: Fraction, T: Fraction, rows, sharp):
     >>> F = Fraction
     >>> pts = [((F(1), F(0)), F(0)), ((F(0), F(1)), F(0)), ((F(-1), F(0)), F(0)),
     ...        ((F(0), F(-1)), F(0))]
-    >>> sharp = ((F(0),) * 4, ((F(1),) * 4,) * 16, ((F(0),) * 16,) * 16)
-    >>> sharp_box_upper(pts, F(1, 10), F(1, 100), [], sharp)
-    Fraction(101, 100)
+    >>> sharp = ((F(0),) * 4, ((1.0,) * 4,) * 16, ((0.0,) * 16,) * 16)
+    >>> bound = sharp_box_upper(pts, F(1, 10), F(1, 100), [], sharp)
+    >>> bound >= F(101, 100), float(bound - F(101, 100)) < 1e-14
+    (True, True)
     """
     split, weights, mus = sharp
     ends = (H, H, T, T)
     if any(abs(c) > e for c, e in zip(split, ends)):
         return None
     d1, d2, t1, t2 = split
-    terms = []
-    for (px, py), w in pts:
-        qx, qy = px - d1 - w * t1, py - d2 - w * t2
-        m = Fraction(math.hypot(float(qx), float(qy)))
-        if not (m > 0 and math.isfinite(m)):
-            return None
-        terms.append(((qx * qx + qy * qy + m * m) / (2 * m), (-qx / m, -qy / m, -w * qx / m,
-                                                              -w * qy / m), 1 / (2 * m), w))
-    # the region's rows about the split: s_k = r0_k + G_k . delta*  +  G_k . xi
-    reg = [(r0 + G[0] * d1 + G[1] * d2, G) for r0, G in rows]
-    # each coordinate's two sides, as offsets from the split point: (below, above)
-    sides = [(-e - c, e - c) for c, e in zip(split, ends)]
-    best = None
-    for b in range(SUBBOXES):
-        lam, mu = weights[b], mus[b]
-        tot = sum(lam)
-        a0, a, al, be, ga = Fraction(0), [Fraction(0)] * 4, Fraction(0), Fraction(0), Fraction(0)
-        for (t0, tg, c, w), l in zip(terms, lam):
-            if l:
-                a0 += l * t0
-                for k in range(4):
-                    a[k] += l * tg[k]
-                lc = l * c
-                al += lc
-                be += lc * w
-                ga += lc * w * w
-        for m, (r0, G) in zip(mu, reg):
-            if m:
-                a0 += m * r0
-                a[0] += m * G[0]
-                a[1] += m * G[1]
-        ends_b = [sides[k][(b >> k) & 1] for k in range(4)]
-        for v in range(SUBBOXES):
-            x = [ends_b[k] if (v >> k) & 1 else Fraction(0) for k in range(4)]
-            val = (a0 + sum(ak * xk for ak, xk in zip(a, x))
-                   + al * (x[0] * x[0] + x[1] * x[1]) + 2 * be * (x[0] * x[2] + x[1] * x[3])
-                   + ga * (x[2] * x[2] + x[3] * x[3])) / tot
-            if best is None or val > best:
-                best = val
-    return best
+    try:
+        QX = _enclose([px - d1 - w * t1 for (px, _), w in pts])
+        QY = _enclose([py - d2 - w * t2 for (_, py), w in pts])
+        W = _enclose([w for _, w in pts])
+        reg = _enclose([r0 + G[0] * d1 + G[1] * d2 for r0, G in rows]) if rows else None
+        sides = [_enclose([-e - c, e - c]) for c, e in zip(split, ends)]
+    except OverflowError:
+        return None
+    with np.errstate(over="ignore", invalid="ignore"):
+        m = np.hypot(QX.mid, QY.mid)
+    if not (np.all(m > 0) and np.all(np.isfinite(m))):
+        return None
+    M2 = Interval(2 * m)  # m and 2 m are floats: exact, any positive m is valid
+    coef = [(QX.square() + QY.square() + Interval(m).square()) / M2,
+            -(QX / Interval(m)), -(QY / Interval(m)), -(W * QX / Interval(m)),
+            -(W * QY / Interval(m))]
+    C = Interval(1.0) / M2
+    coef += [C, C * W, C * W * W]
+    lam = np.array(weights, dtype=np.float64)  # floats, >= 0
+    a0, a1, a2, a3, a4, al, be, ga = (_wsum(lam, c) for c in coef)
+    tot = _wsum(lam, Interval(np.ones(len(pts))))
+    if reg is not None:
+        mu = np.array(mus, dtype=np.float64)
+        gx = Interval(np.array([float(G[0]) for _, G in rows]))
+        gy = Interval(np.array([float(G[1]) for _, G in rows]))
+        a0, a1, a2 = a0 + _wsum(mu, reg), a1 + _wsum(mu, gx), a2 + _wsum(mu, gy)
+    # X[k]: coordinate k of vertex v of sub-box b, shape (16, 16): 0 or the b-side's end
+    bits = (np.arange(SUBBOXES)[:, None] >> np.arange(4)[None, :]) & 1  # (16, 4)
+    X = []
+    for k in range(4):
+        lo = np.where(bits[None, :, k] == 1, sides[k].lo[bits[:, k]][:, None], 0.0)
+        hi = np.where(bits[None, :, k] == 1, sides[k].hi[bits[:, k]][:, None], 0.0)
+        X.append(Interval(lo, hi))
+    col = [Interval(t.lo[:, None], t.hi[:, None]) for t in (a0, a1, a2, a3, a4, al, be, ga, tot)]
+    val = (col[0] + col[1] * X[0] + col[2] * X[1] + col[3] * X[2] + col[4] * X[3]
+           + col[5] * (X[0].square() + X[1].square())
+           + col[6] * (X[0] * X[2] + X[1] * X[3]) * 2.0
+           + col[7] * (X[2].square() + X[3].square())) / col[8]
+    top = float(np.max(val.hi))
+    return Fraction(top) if math.isfinite(top) else None
+
+
+def _enclose(qs) -> Interval:
+    """Intervals of floats holding the exact rationals ``qs`` (``float`` of a rational is
+    correctly rounded, so one step down and up encloses it); ``OverflowError`` beyond the
+    float range."""
+    f = np.array([float(q) for q in qs], dtype=np.float64)
+    return Interval(np.nextafter(f, -np.inf), np.nextafter(f, np.inf))
+
+
+def _wsum(lam, coef: Interval) -> Interval:
+    """``sum_i lam[b, i] coef_i`` for every row ``b`` of the nonnegative float matrix
+    ``lam``, in outward-rounded intervals."""
+    acc = Interval(np.zeros(lam.shape[0]))
+    for i in range(lam.shape[1]):
+        acc = acc + Interval(lam[:, i]) * coef[i]
+    return acc

@@ -280,15 +280,22 @@ class _Cells:
                 part = _lp_part(A3, cbar, H, T, spread_points(P[S]), b, target)
                 if part is None:
                     break
-                val, lp = part
+                val, lp, far = part
                 if best is None or val < best[0]:
                     best = (val, list(cell[:6]) + [[int(t) for t in S], lp])
                 if val <= target or len(sub) >= MAX_MI_CELL_SUBSET:
                     break
-                rho2 = ((Px - (cbar[0] + dl[0]) - W * tau[0]) ** 2
-                        + (Py - (cbar[1] + dl[1]) - W * tau[1]) ** 2)
-                j = int(np.argmin(rho2))
-                if j in sub or not math.sqrt(rho2[j]) < inner:
+                if far is not None:
+                    # the far part (first order beyond the box) limits: the point nearest
+                    # its largest candidate joins, as in the first-order exchange
+                    j = int(np.argmin((Px - far[0]) ** 2 + (Py - far[1]) ** 2))
+                else:
+                    rho2 = ((Px - (cbar[0] + dl[0]) - W * tau[0]) ** 2
+                            + (Py - (cbar[1] + dl[1]) - W * tau[1]) ** 2)
+                    j = int(np.argmin(rho2))
+                    if not math.sqrt(rho2[j]) < inner:
+                        break
+                if j in sub:
                     break
                 sub.append(j)
             if best is not None and best[0] <= target:

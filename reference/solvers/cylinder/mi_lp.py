@@ -195,11 +195,89 @@ def _empty_face(A3, cbar, H, T, fix, b):
 _FACES = ((0, 1), (0, -1), (1, 1), (1, -1))
 
 
+def _split_point(A3, cbar, H, T, b, tau):
+    """The axis ``(delta*, tau*)`` of the box where the subset's least distance is largest
+    (a vertex of the exact distances, not of the model expanded about ``cbar, u0``): a
+    sequential LP, each step the model re-expanded about the current point (the points
+    shifted by ``w tau*``), in a shrinking trust box; clipped inside the box."""
+    d, t = np.zeros(2), np.asarray(tau, float).copy()
+    h, tt = H, T
+    for _ in range(4):
+        A = A3.copy()
+        A[:, :2] = A3[:, :2] - A3[:, 2:3] * t
+        got = _lp_weights(A, cbar + d, h, tt, None, b)
+        if got is None:
+            break
+        d, t = d + got[2], t + got[3]
+        h, tt = h / 4, tt / 4
+    return np.clip(d, -0.999 * H, 0.999 * H), np.clip(t, -0.999 * T, 0.999 * T)
+
+
+def _sharp_part(A3, cbar, H, T, b, tau):
+    """The verifier's sharp part (:func:`reference.verifier.cylinder_mi_sharp.
+    sharp_box_upper`): the split point, for each of the 16 sub-boxes the weights and region
+    multipliers minimising the largest value of the convex bound over its 16 vertices (an
+    LP in the weights: each vertex's value is linear in them), and that bound in floats;
+    ``(bound, part)`` or ``None``."""
+    from scipy.optimize import linprog
+    dstar, tstar = _split_point(A3, cbar, H, T, b, tau)
+    split = np.concatenate([dstar, tstar])
+    w = A3[:, 2]
+    Pq = A3[:, :2] - cbar - dstar - w[:, None] * tstar
+    m = np.hypot(Pq[:, 0], Pq[:, 1])
+    if not np.all(m > 0):
+        return None
+    a0 = ((Pq ** 2).sum(1) + m * m) / (2 * m)
+    g = -np.column_stack([Pq, w[:, None] * Pq]) / m[:, None]
+    r0 = np.asarray(b, float) - G_DIRS @ (cbar + dstar)
+    ends = np.array([H, H, T, T])
+    sides = np.stack([-ends - split, ends - split])  # (2, 4): below, above
+    V = np.array([[(v >> k) & 1 for k in range(4)] for v in range(16)], float)
+    s, K = len(a0), len(G_DIRS)
+    R0 = float(a0.min())
+    blocks, phis, psis = [], [], []
+    for box in range(16):
+        X = V * sides[[(box >> k) & 1 for k in range(4)], range(4)]  # (16, 4) offsets
+        xi, eta = X[:, :2], X[:, 2:]
+        quad = (((xi[None, :, :] + w[:, None, None] * eta[None, :, :]) ** 2).sum(2)
+                / (2 * m[:, None]))  # (s, 16)
+        phi = a0[:, None] + g @ X.T + quad - R0
+        psi = r0[:, None] - G_DIRS @ xi.T  # (K, 16)
+        sc = max(float(np.abs(phi).max()), 1e-300)
+        blocks.append(np.hstack([phi.T / sc, psi.T / sc, -np.ones((16, 1))]))
+        phis.append(phi)
+        psis.append(psi)
+    # the 16 LPs are independent: one block-diagonal LP (one HiGHS call)
+    from scipy.sparse import block_diag
+    nb = s + K + 1
+    eq = block_diag([np.r_[np.ones(s), np.zeros(K + 1)][None, :]] * 16)
+    res = linprog(np.tile(np.r_[np.zeros(s + K), 1.0], 16), A_ub=block_diag(blocks),
+                  b_ub=np.zeros(256), A_eq=eq, b_eq=np.ones(16),
+                  bounds=([(0, None)] * (s + K) + [(None, None)]) * 16, method="highs")
+    if res.status != 0:
+        return None
+    weights, region, worst = [], [], -math.inf
+    for box in range(16):
+        x = res.x[box * nb:(box + 1) * nb]
+        lam, mu = np.maximum(x[:s], 0.0), np.maximum(x[s:s + K], 0.0)
+        if not lam.sum() > 0:
+            return None
+        lam[lam < 1e-12 * lam.max()] = 0.0
+        mu[mu < 1e-12 * lam.max()] = 0.0
+        val = float(((lam @ (phis[box] + R0)) + mu @ psis[box]).max() / lam.sum())
+        worst = max(worst, val)
+        weights.append([float(t) for t in lam])
+        region.append([float(t) for t in mu])
+    return worst, {"split": [float(x) for x in split], "weights": weights, "region": region}
+
+
 def _lp_part(A3, cbar, H, T, Q, b, target):
-    """The LP part ``{center, h, weights, smax, region}`` with the least bound estimate over
-    a few ``smax``, and that estimate (the verifier's formula in floats); ``None`` on
-    failure.  The region's multipliers on the faces count only when ``cbar`` is in the
-    region (the verifier's rule)."""
+    """The LP part ``{center, h, weights, smax, region, tilt[, sharp]}`` with the least
+    bound estimate over a few ``smax``, that estimate (the verifier's formula in floats)
+    and the location of the far part's largest candidate when it is the larger part
+    (else ``None``); ``None`` on failure.  The region's multipliers on the faces count
+    only when ``cbar`` is in the region (the verifier's rule); the sharp part
+    (:func:`_sharp_part`) only when the box part alone misses the target."""
     feasible = bool(np.all(G_DIRS @ cbar <= b))
     sols = [_lp_weights(A3, cbar, H, T, None, b)]
     for f in _FACES:  # a face outside the region: its LP without the region
@@ -221,18 +299,30 @@ def _lp_part(A3, cbar, H, T, Q, b, target):
         return float(((math.sqrt(2) * s * H + aw * T) ** 2 / (2 * m)).max())
 
     zero = [0.0] * len(G_DIRS)
+    box = sols[0][0] + E(1)
+    sharp, tried = None, False
     best = None
     for smax in (1.0, 4.0, 16.0, 64.0):
-        inner = max(sols[0][0] + E(1), mb + E(1), F0 + smax * (mb - F0) + E(smax))
+        rest = max(mb + E(1), F0 + smax * (mb - F0) + E(smax))
         R = smax * H
-        out, _ = _region_max(Q, b, (cbar[0] - R, cbar[0] + R, cbar[1] - R, cbar[1] + R))
-        val = max(inner, out + float(aw.max()) * T)
+        out, at = _region_max(Q, b, (cbar[0] - R, cbar[0] + R, cbar[1] - R, cbar[1] + R))
+        out += float(aw.max()) * T
+        if box > max(target, rest, out) and not tried:
+            # the box limits: its sharp part (16 small LPs) is worth computing
+            tried = True
+            got = _sharp_part(A3, cbar, H, T, b, tilt)
+            if got is not None and got[0] < box:
+                sharp, box = got, got[0]
+        inner = max(box, rest)
+        val = max(inner, out)
         if best is None or val < best[0]:
-            best = (val, {"center": [float(cbar[0]), float(cbar[1])], "h": float(H),
-                          "smax": smax, "weights": [[float(x) for x in t[1]] for t in sols],
-                          "region": [[float(x) for x in t[4]] if len(t[4]) else zero
-                                     for t in sols],
-                          "tilt": [float(tilt[0]), float(tilt[1])]})
+            lp = {"center": [float(cbar[0]), float(cbar[1])], "h": float(H),
+                  "smax": smax, "weights": [[float(x) for x in t[1]] for t in sols],
+                  "region": [[float(x) for x in t[4]] if len(t[4]) else zero for t in sols],
+                  "tilt": [float(tilt[0]), float(tilt[1])]}
+            if sharp is not None:
+                lp["sharp"] = sharp[1]
+            best = (val, lp, at if out >= inner else None)
         if val <= target:
             break
     return best
