@@ -94,7 +94,9 @@ APPROVAL_ROLES = ("Evaluated by", "Checked by", "Approved by")
 
 def page_start(title, source, css="") -> list[str]:
     """The lines of a report page up to ``<body>``: the title with the source, the
-    shared print style (A4, the body's 8.5 pt, 8 pt in print) and ``css`` after it.
+    shared style (the body's 8.5 pt on screen; in print A4, 7 pt body and 6.5 pt small
+    text in DejaVu Sans Condensed, the two-column grid of :func:`columns`) and ``css``
+    after it.
 
     Examples
     --------
@@ -339,8 +341,9 @@ def to_html(report: CircleReport) -> str:
 
     Header (part, source, input SHA-256, number of points, date), the four reference
     circles (lengths rounded by the module's rule, identical to :func:`to_text`), the
-    ISO 12181-1 parameters and the polar plot with the harmonic chart (inline SVG) when
-    the report has an evaluation, the contact points, the verification of every
+    decision, the contact points, the polar plot with the harmonic chart (inline SVG) and
+    the ISO 12181-1 parameters when the report has an evaluation (printed: the
+    references, decision and contacts beside the plots, one A4 page), the verification of every
     certificate (proved bounds, slack, arithmetic, what was proved), notes, provenance (versions, methods with their
     ISO 12181-1 clauses, rounding rule) and signature lines.  Every string taken from the
     input or the results is HTML-escaped.
