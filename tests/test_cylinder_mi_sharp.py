@@ -174,9 +174,9 @@ def test_a_greedy_adversary_never_pushes_the_bound_below_the_truth():
 def test_extreme_floats_give_no_bound_or_a_valid_one():
     """Huge and tiny coordinates: no overflow escapes; ``None`` (no bound) or a bound."""
     rng = np.random.default_rng(5)
-    for scale in (1e-300, 1e-150, 1e150, 1e300):
+    for scale in (1e-300, 1e-150, 1e150, 1e300, 1.5e308):
         A3 = _subset(rng, 6, 1e-3) * scale
-        pts, rows = _verifier_inputs(A3, np.zeros(2), np.full(16, 2.0 * scale))
+        pts, rows = _verifier_inputs(A3, np.zeros(2), np.full(16, min(2.0 * scale, 1.7e308)))
         sharp = read_sharp({"split": [0, 0, 0, 0], "weights": [[1.0] * 6] * 16}, 6, 16)
         got = sharp_box_upper(pts, F(scale * 1e-3), F(1, 1000), rows, sharp)
         if got is not None:

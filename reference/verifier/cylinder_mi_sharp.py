@@ -149,9 +149,10 @@ def sharp_box_upper(pts, H: Fraction, T: Fraction, rows, sharp):
         return None
     with np.errstate(over="ignore", invalid="ignore"):
         m = np.hypot(QX.mid, QY.mid)
-    if not (np.all(m > 0) and np.all(np.isfinite(m))):
+        m2 = 2 * m
+    if not (np.all(m > 0) and np.all(np.isfinite(m2))):
         return None
-    M2 = Interval(2 * m)  # m and 2 m are floats: exact, any positive m is valid
+    M2 = Interval(m2)  # m and 2 m are finite floats, exact; any positive m is valid
     coef = [(QX.square() + QY.square() + Interval(m).square()) / M2,
             -(QX / Interval(m)), -(QY / Interval(m)), -(W * QX / Interval(m)),
             -(W * QY / Interval(m))]
