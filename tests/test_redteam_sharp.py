@@ -380,3 +380,193 @@ def test_mi_best_sharp_weights_stay_above_the_sampled_least_distance(seed):
     assert sharp_box_upper(ex, F(H), F(T), rows, (tuple(F(2 * x) for x in hw),)
                            + sharp[1:]) is None
     assert loose < 1.01, loose   # the adversary has power: within 1 % of the truth
+
+
+# ------------------------------------------------------------------ whole cylinder certificates
+
+def _frame_subset(ps, c, C, mc):
+    """An LP cell's subset in its frame about ``C`` relative to its ``center`` (floats), its
+    tilt bound ``T`` and box ``h``, and the cell read by the verifier's reader."""
+    from reference.verifier.cylinder import read_cell
+    rc = read_cell(c[:7] + [{**c[7], "sharp": c[7]["sharp"]}], len(ps.values), mc)
+    pts, sin_hi, omc_hi = cell_coordinates(ps, rc, C)
+    (cx, cy), h = rc[7][0], rc[7][1]
+    A3 = np.array([[float(x - cx), float(y - cy), float(w)] for x, y, w in pts])
+    return A3, float(_tilt_bound(sin_hi, omc_hi)), float(h), rc, (pts, sin_hi, omc_hi)
+
+
+def _resharpen(doc, ps, mc):
+    """Every sharp part of an MZ / MC certificate replaced by the adversary's: the best
+    duals (:func:`cylinder_best`) at the better of two cuts (the box's centre, the sampled
+    least point of the box)."""
+    from reference.verifier.cylinder import _read_axis
+    C, _ = _read_axis(doc["claim"], ps)
+    rng = np.random.default_rng(0)
+    n = 0
+    for c in doc["witness"]["cells"]:
+        if len(c) != 8 or "sharp" not in c[7]:
+            continue
+        A3, T, h, _, _ = _frame_subset(ps, c, C, mc)
+        hw = np.array([h, h, T, T])
+        X = rng.uniform(-1, 1, (400, 4)) * hw
+        r = axis_distances(A3, X)
+        far = X[int(np.argmin(r.max(1) - (0.0 if mc else r.min(1))))]
+        got = max((cylinder_best(A3, h, T, list(cut), mc) for cut in (np.zeros(4), far)),
+                  key=lambda t: t[0])
+        c[7]["sharp"] = {"split": [float(x) for x in got[1][0]],
+                         "duals": [[[float(x) for x in y], [float(x) for x in z]]
+                                   for y, z in got[1][1]]}
+        n += 1
+    return n
+
+
+@pytest.fixture(scope="module")
+def mz_case():
+    from test_cylinder_zone import synthetic
+    P, _, _ = synthetic(3, n=60)
+    ps = reference.PointSet(P)
+    res = reference.minimum_zone_cylinder(ps, max_cells=400)
+    assert res.verdict is Verdict.CERTIFIED, res.verification.reason
+    return ps, json.loads(res.certificate.to_json()), res.verification
+
+
+def _doc(base):
+    return json.loads(json.dumps(base))
+
+
+def _quiet_verify(doc, ps):
+    """``verify`` with every warning an error."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        return verify(doc, ps)
+
+
+def test_mz_certificates_tampered_or_suboptimal_are_never_certified(mz_case):
+    ps, base, v0 = mz_case
+    W = v0.upper_bound                      # an achieved zone: the minimum is at most this
+    cl = base["claim"]
+    ri, ro = F(cl["r_inner"]), F(cl["r_outer"])
+    forged = []
+    d = _doc(base)
+    d["claim"]["r_outer"] = str(ro - (ro - ri) * F(1, 10 ** 9))        # narrowed 1e-9
+    forged.append(("narrowed", d))
+    d = _doc(base)
+    d["claim"]["r_inner"] = str(ri + (ro - ri) * F(1, 10 ** 9))
+    forged.append(("narrowed inside", d))
+    d = _doc(base)
+    d["claim"]["point"] = [str(F(x) + ro * F(1, 10 ** 9)) for x in cl["point"]]
+    forged.append(("axis point moved", d))
+    d = _doc(base)
+    d["claim"]["direction"] = [str(F(x) * (1 + F(k, 10 ** 9))) for k, x in
+                               enumerate(cl["direction"])]
+    forged.append(("direction turned", d))
+    wide = ro + F(1000 * v0.slack)                                       # valid, suboptimal
+    d = _doc(base)
+    d["claim"]["r_outer"] = str(wide)
+    forged.append(("suboptimal", d))
+    d = _doc(d)
+    assert _resharpen(d, ps, False) >= 1
+    forged.append(("suboptimal, adversary's sharp parts", d))
+    for what, doc in forged:
+        v = _quiet_verify(doc, ps)
+        assert v.verdict is not Verdict.CERTIFIED, (what, v.reason)
+        assert v.lower_bound is None or v.lower_bound <= W, (what, v.lower_bound, W)
+    # the adversary's sharp parts on the honest claim: certified or not, never above W
+    d = _doc(base)
+    _resharpen(d, ps, False)
+    v = _quiet_verify(d, ps)
+    assert v.lower_bound <= W
+
+
+def test_mc_certificates_tampered_or_suboptimal_are_never_certified(mz_case):
+    ps = mz_case[0]
+    res = reference.minimum_circumscribed_cylinder(ps, max_cells=400)
+    assert res.verdict is Verdict.CERTIFIED, res.verification.reason
+    base, v0 = json.loads(res.certificate.to_json()), res.verification
+    R0 = v0.upper_bound                     # an achieved cylinder: the minimum is at most this
+    R = F(base["claim"]["radius"])
+    narrowed, moved, wide = _doc(base), _doc(base), _doc(base)
+    narrowed["claim"]["radius"] = str(R * (1 - F(1, 10 ** 9)))
+    moved["claim"]["point"] = [str(F(x) + R * F(1, 10 ** 9)) for x in base["claim"]["point"]]
+    wide["claim"]["radius"] = str(R + F(1000 * v0.slack))
+    assert _resharpen(wide, ps, True) >= 1
+    assert _quiet_verify(narrowed, ps).verdict is Verdict.REFUTED
+    for what, doc in (("moved", moved), ("suboptimal, adversary's sharp parts", wide)):
+        v = _quiet_verify(doc, ps)
+        assert v.verdict is not Verdict.CERTIFIED, (what, v.reason)
+        assert v.lower_bound is None or v.lower_bound <= R0, (what, v.lower_bound, R0)
+
+
+def _resharpen_mi(doc, ps):
+    """Every MI sharp part replaced by the adversary's (:func:`mi_best`, with the region the
+    verifier computes for the cell), at the better of the box's centre and its sampled
+    largest least distance."""
+    from reference.exact.numbers import float_up
+    from reference.verifier.cylinder import _read_axis, read_cell
+    from reference.verifier.cylinder_cells import householder_frame, stereo_direction
+    from reference.verifier.cylinder_mi import _region_and_points, data_frame, G_DIRS
+    from reference.verifier.cylinder_mi_lp import read_mi_lp
+    C, _ = _read_axis(doc["claim"], ps)
+    D, base, rho = data_frame(ps, C)
+    rng = np.random.default_rng(1)
+    n = 0
+    for c in doc["witness"]["cells"]:
+        if len(c) != 8 or "sharp" not in c[7]:
+            continue
+        rc = read_cell(c[:7], len(ps.values))
+        (cx, cy), H = read_mi_lp(c[7], len(rc[6]))[:2]
+        pts, sin_hi, omc_hi = cell_coordinates(ps, rc, C)
+        T = float_up(sin_hi / (1 - omc_hi))
+        e1, e2 = householder_frame(stereo_direction(rc[4], rc[5]))
+        b = _region_and_points(D, base, e1, e2, float_up(rho * F(T)),
+                               [(x, y) for x, y, _ in pts])[0]
+        rows = [(F(bk) - F(gx) * cx - F(gy) * cy, (-F(gx), -F(gy)))
+                for (gx, gy), bk in zip(G_DIRS.tolist(), b.tolist())]
+        rows_f = [(float(r0), (float(g[0]), float(g[1]))) for r0, g in rows]
+        A3 = np.array([[float(x - cx), float(y - cy), float(w)] for x, y, w in pts])
+        hw = np.array([float(H)] * 2 + [T] * 2)
+        X = rng.uniform(-1, 1, (400, 4)) * hw
+        top = X[int(np.argmax(axis_distances(A3, X).min(1)))]
+        got = min((mi_best(A3, float(H), T, rows_f, list(sp)) for sp in (np.zeros(4), top)),
+                  key=lambda t: t[0])
+        sp, lams, mus = got[1]
+        c[7]["sharp"] = {"split": [float(x) for x in sp],
+                         "weights": [[float(x) for x in lam] for lam in lams],
+                         "region": [[float(x) for x in mu] for mu in mus]}
+        n += 1
+    return n
+
+
+@pytest.fixture(scope="module")
+def mi_case(mz_case):
+    ps = mz_case[0]
+    res = reference.maximum_inscribed_cylinder(ps, max_cells=400)
+    assert res.verdict is Verdict.CERTIFIED, res.verification.reason
+    return ps, json.loads(res.certificate.to_json()), res.verification
+
+
+def test_mi_certificates_suboptimal_or_with_the_adversary_s_sharp_parts(mi_case):
+    ps, base, v0 = mi_case
+    r0 = v0.lower_bound                     # an achieved empty cylinder: the maximum is at least
+    honest = _doc(base)
+    assert _resharpen_mi(honest, ps) >= 1
+    v = _quiet_verify(honest, ps)
+    assert v.upper_bound >= r0, (v.upper_bound, r0)
+    turned = _doc(base)                     # a valid claim about a turned axis: suboptimal
+    turned["claim"]["direction"] = [str(F(x) * (1 + F(k, 10 ** 7))) for k, x in
+                                    enumerate(base["claim"]["direction"])]
+    turned["claim"]["radius"] = "0"
+    v = _quiet_verify(turned, ps)
+    if v.verdict is not Verdict.REFUTED:    # (the contacts may change with the axis)
+        assert v.verdict is not Verdict.CERTIFIED, v.reason
+
+
+@pytest.mark.xfail(strict=True, reason="finding 1 (/tmp/h4/REDTEAM_FINDINGS.md): "
+                   "verify_cylinder_mi checks only radius <= the least distance; a valid "
+                   "claim of any smaller radius (0 here) comes back certified")
+@pytest.mark.parametrize("scale", [F(1, 2), F(0)])
+def test_a_suboptimal_mi_radius_is_not_certified(mi_case, scale):
+    ps, base, v0 = mi_case
+    small = _doc(base)
+    small["claim"]["radius"] = str(F(base["claim"]["radius"]) * scale)
+    assert _quiet_verify(small, ps).verdict is not Verdict.CERTIFIED
