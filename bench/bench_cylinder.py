@@ -1,7 +1,9 @@
 """Cylinder brackets (MZ cylindricity, MC shafts): time against ONE numpy pass over the data
 (``x*n0 + y*n1 + z*n2``, bench/_baseline.py, measured in the same run), and how the bracket's
 gap shrinks with time (the branch and bound's ``progress`` callback: the float estimate of
-the gap against the seconds spent; the proved gap at the end is the verifier's).
+the gap against the seconds spent; the proved gap at the end is the verifier's), with the
+cells that carry sharp sub-boxes and the time of the verification alone (``verify``, a
+second call after the solve, outside the ratio).
 
 CPU time of this process by default (the machine is shared: ``--clock wall`` for the wall
 clock); each method runs once after a warm-up on a small cylinder (imports, JIT).  The data:
@@ -81,8 +83,13 @@ def main(argv=None):
             dt = clock() - t0
             lo, hi = res.bounds
             slack = res.verification.slack
-            print(f"{name} n={n:>8} cells={res.nit:>4} time={dt:7.2f}s ratio={dt / base:8.0f}x "
-                  f"(pass {base * 1e3:.3f} ms) bracket=[{lo:.10g}, {hi:.10g}] "
+            t1 = clock()
+            reference.verify(res.certificate, P)   # the verification alone, not in the ratio
+            dv = clock() - t1
+            sharp = sum(len(c) == 8 and "sharp" in c[7] for c in res.certificate.witness["cells"])
+            print(f"{name} n={n:>8} cells={res.nit:>4} (sharp {sharp}) time={dt:7.2f}s "
+                  f"ratio={dt / base:8.0f}x (pass {base * 1e3:.3f} ms) verify={dv:.2f}s "
+                  f"bracket=[{lo:.10g}, {hi:.10g}] "
                   f"gap/slack={(hi - lo) / slack:.3g} verdict={res.verdict.value}")
             if args.gap:
                 for line in gap_trace(trace, dt, hi - lo, slack):

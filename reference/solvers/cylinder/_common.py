@@ -33,6 +33,11 @@ START_LEVEL = 2
 LP_MAX_SIN = 1e-2
 
 
+#: cells wider than this (sine of the angular radius) may take WIDE_CAP points (MZ)
+WIDE_SIN = 0.1
+WIDE_CAP = 14
+
+
 #: largest sine of the angle from the claimed direction to a cell's corners for which a
 #: cell expanded at the claimed axis with sharp sub-boxes is tried
 SHARP_MAX_SIN = 4e-3
@@ -441,12 +446,24 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
         if lb >= target:
             return lb, cell
         if value is None:  # the exchange stopped short of the pool's 2-D value
+            short = sub
             sub = _cell_subset(v, pool, glob, u, method, k_sub)
             est = _estimate(v, sub, u, of, sin_d, method)
             if est > lb:
                 lb, cell = est, [f, k, i, j, X, Y, sub]
             if lb >= target:
                 return lb, cell
+            if method == "MZ" and sin_d > WIDE_SIN:
+                # a wide cell: the exchange goes on to WIDE_CAP points (a 14-point cell
+                # verifies in about the time of two 10-point cells, its four children
+                # cost four)
+                sub, value = _exchange_subset(v, pool, u, method, short, cap=WIDE_CAP,
+                                              rounds=12, with_value=True, enough=enough)
+                est = _estimate(v, sub, u, of, sin_d, method, value)
+                if est > lb:
+                    lb, cell = est, [f, k, i, j, X, Y, sub]
+                if lb >= target:
+                    return lb, cell
         # a cell near the claimed direction: expanded at the claimed axis, with sharp
         # sub-boxes (a failure at one angle skips the cells at least that far)
         reach = min(SHARP_MAX_SIN, sharp_fail[0])
