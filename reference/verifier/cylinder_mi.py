@@ -17,7 +17,9 @@ the closed tetrahedron of four listed data points (four exact orientation determ
 the axis meets ``conv(P)``; (b) the least squared distance ``m`` of the points from the axis,
 exactly (the same decision as the MZ/MC zones, :func:`reference.verifier.cylinder.
 axis_extremes`), is at least ``radius^2``, and the contacts are exactly the nearest points.
-Then ``MI(P) >= sqrt(m) >= lower`` (``sqrt(m)`` rounded down).
+Then ``MI(P) >= sqrt(m) >= radius >= lower`` (the claimed radius rounded down: the
+bracket is about the claim, so a claim below the proved ``sqrt(m)`` by more than the slack
+is ``undecided``, never ``certified``).
 
 **Upper bound** (the witness cells).  The cells cover every axis direction as for the MZ/MC
 brackets (three cube faces, dyadic squares, exact cover, :mod:`reference.verifier.
@@ -495,7 +497,10 @@ def verify_cylinder_mi(cert: Certificate, ps: PointSet) -> Verification:
         return Verification(Verdict.REFUTED, "the axis point is not in the listed tetrahedron "
                                              "of data points (the axis is not shown to meet "
                                              "the convex hull)")
-    lower = float_down(sqrt_bounds(m)[0])
+    # the claim's radius is what is proved (``m >= r^2``) and what the verdict is about: a
+    # claim below the proved ``sqrt(m)`` is an inscribed cylinder, not shown to be maximal
+    # (the sphere's and the MZ/MC verifiers take their bound from the claim too)
+    lower = float_down(r)
     D_ext = ps.extent()
     slack = slack_of(D_ext, lower)
     cells, why = _read_mi_cells(wit, ps.n)
