@@ -121,15 +121,17 @@ def distances(v, o, a):
 _BLOCK = 1 << 15
 
 
-def slp(v, o, a, method: str, iters: int = 60, active: int = 400, tol: float = 1e-17):
+def slp(v, o, a, method: str, iters: int = 60, active: int = 400, tol: float = 1e-17,
+        trust0: float = 0.05):
     """Sequential LP on the linearised zone: minimise ``max d - min d`` (MZ) or ``max d``
-    (MC) over the axis, with a trust region; an active set of the extreme points.  Stops
-    after ``iters`` LPs or when the trust region is below ``tol`` times the extent."""
+    (MC) over the axis, with a trust region (``trust0`` times the extent at first); an
+    active set of the extreme points.  Stops after ``iters`` LPs or when the trust region
+    is below ``tol`` times the extent."""
     from scipy.optimize import linprog
     d, z = distances(v, o, a)
     val = float(d.max() - (d.min() if method == "MZ" else 0.0))
     ext = float(np.ptp(v, axis=0).max())
-    trust = 0.05 * ext
+    trust = trust0 * ext
     for _ in range(iters):
         a, e1, e2 = frame(a)
         c = v - o
@@ -220,7 +222,8 @@ def fit_axis(v, method: str, *, pool: int = FIT_POOL, rounds: int = 8):
                                    + ([_extreme_order(d, pool)] if method == "MZ" else [])))
     for _ in range(rounds):
         sub = v[idx]
-        o, a = slp(sub, o, a, method, iters=40, active=150, tol=1e-10)
+        # from the sample's axis (or the last round's): a small first trust region
+        o, a = slp(sub, o, a, method, iters=40, active=150, tol=1e-10, trust0=1e-3)
         o, a = polish_axis(sub, o, a, method)
         d, z = distances(v, o, a)
         ds = d[idx]
