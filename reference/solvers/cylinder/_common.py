@@ -48,6 +48,8 @@ def prepare(points, name: str = "points") -> PointSet:
     values of the centred data above ``1e-12``)."""
     ps = validate_points(points, dim=3, min_points=5, name=name)
     v = ps.values
+    if _spread_is_clear(v):
+        return ps
     c = v - v.mean(axis=0)
     sv = np.linalg.svd(c / max(float(np.abs(c).max()), 1e-300), compute_uv=False)
     if not sv[0] > 0:
@@ -60,6 +62,21 @@ def prepare(points, name: str = "points") -> PointSet:
         raise InvalidInputError(f"{name}: the points are coplanar; a cylinder needs points "
                                 "that span three dimensions")
     return ps
+
+
+def _spread_is_clear(v) -> bool:
+    """Do the centred points have relative singular values far above ``prepare``'s
+    ``1e-12`` (``> 1e-3``)?  From the ``3 x 3`` scatter matrix accumulated in blocks (no
+    ``N x 3`` temporary): its eigenvalues err by at most about ``n u`` of the largest
+    (``1e-9`` at ``1e7`` points), so an eigenvalue ratio above ``1e-6`` is decided;
+    anything closer is left to the SVD."""
+    mean = v.mean(axis=0)
+    S = np.zeros((3, 3))
+    for s in range(0, len(v), _BLOCK):
+        c = v[s:s + _BLOCK] - mean
+        S += c.T @ c
+    lam = np.linalg.eigvalsh(S)
+    return bool(np.all(np.isfinite(lam)) and lam[-1] > 0 and lam[0] > 1e-6 * lam[-1])
 
 
 def frame(a):
