@@ -561,12 +561,306 @@ def test_mi_certificates_suboptimal_or_with_the_adversary_s_sharp_parts(mi_case)
         assert v.verdict is not Verdict.CERTIFIED, v.reason
 
 
-@pytest.mark.xfail(strict=True, reason="finding 1 (/tmp/h4/REDTEAM_FINDINGS.md): "
-                   "verify_cylinder_mi checks only radius <= the least distance; a valid "
-                   "claim of any smaller radius (0 here) comes back certified")
 @pytest.mark.parametrize("scale", [F(1, 2), F(0)])
 def test_a_suboptimal_mi_radius_is_not_certified(mi_case, scale):
+    # finding 1 (a strict xfail first): a valid claim of a smaller radius, even 0, came back
+    # certified (the bracket's lower end was the proved least distance); fixed in 3f6f92d
     ps, base, v0 = mi_case
     small = _doc(base)
     small["claim"]["radius"] = str(F(base["claim"]["radius"]) * scale)
     assert _quiet_verify(small, ps).verdict is not Verdict.CERTIFIED
+
+
+# ------------------------------------------------------------------ a cone cell at the optimum
+
+@pytest.fixture(scope="module")
+def cone_cell():
+    """The level-18 cell whose corner is the constructed cone's axis (``e_z``, 30 degrees,
+    width ``W``, an achieved zone: the minimum is at most ``W``), with tilt pieces."""
+    from test_cone_mz import _cell_data, two_cones, widths
+    P = two_cones(w=1e-3, seed=1)
+    W = widths(P, np.array([0.0, 0.0, 1.0]), np.zeros(3), math.radians(30))
+    ps, C, Cf, sub, lb, rc, _ = _cell_data(P, 2, 18, 131071, 131072, 1.5 * W)
+    assert {p[0] for p in rc[8]} == {"tilt"}
+    return P, ps, C, rc, W
+
+
+def _sharpened(ps, C, rc, near):
+    """The cell as certificate values, the pieces whose ``t'`` interval meets ``near`` made
+    sharp by the adversary (the best weights at the better of two cuts: the claimed cone's
+    ``t'`` at ``delta = tau = 0``, and the sampled thinnest cone of the piece's box)."""
+    from reference.verifier.cone_lp import tilt_of
+    xyz, sin_hi, omc = cell_coordinates(ps, rc[:7], C)
+    T = float(tilt_of(sin_hi, omc))
+    xf = np.array([[float(v) for v in p] for p in xyz])
+    rng = np.random.default_rng(2)
+    cell = list(rc[:4]) + [float(rc[4]), float(rc[5]), list(rc[6]), [float(b) for b in rc[7]]]
+    pieces, n = [], 0
+    for t_lo, t_hi, p in zip(rc[7], rc[7][1:], rc[8]):
+        d = {"center": [float(x) for x in p[1]], "h": float(p[2]),
+             "duals": [[[float(x) for x in y], [float(x) for x in z]] for y, z in p[3]]}
+        lo, hi = float(t_lo), float(t_hi)
+        if hi >= near[0] and lo <= near[1]:
+            h, cb = float(p[2]), [float(x) for x in p[1]]
+            box = np.array([h, h, T, T])
+            X = np.column_stack([rng.uniform(-1, 1, (300, 4)) * box,
+                                 rng.uniform(lo, hi, 300)])
+            thin = X[int(np.argmin(cone_widths(xf, cb, X)))]
+            V, pairs, cut = max((cone_best(xf, cb, h, T, lo, hi, list(c)) + (list(c),)
+                                 for c in ([0, 0, 0, 0, (lo + hi) / 2], thin)),
+                                key=lambda t: t[0])
+            d.update(cut=[float(c) for c in cut],
+                     sharp=[[[float(x) for x in y], [float(x) for x in z]] for y, z in pairs])
+            n += 1
+        pieces.append(d)
+    assert n >= 1
+    return cell + [pieces]
+
+
+def test_a_cone_cell_with_the_adversary_s_sharp_pieces_never_passes_the_achieved_width(
+        cone_cell):
+    P, ps, C, rc, W = cone_cell
+    t = math.tan(math.radians(30))
+    cell = vc.read_cone_cell(_sharpened(ps, C, rc, (t - 1e-6, t + 1e-6)), ps.n)
+    assert any(p[0] == "sharp" for p in cell[8])
+    bounds = []
+    for V in (1.5 * W, W * (1 + 1e-6), W * (1 - 1e-6)):   # suboptimal claims' targets, honest
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            lb = vc.cone_cell_lower(ps, cell, C, V)
+        assert lb <= W, (V, lb, W)
+        bounds.append(lb)
+    # the adversary has power: its sharp pieces lift the honest target's bound above the
+    # tilt pieces' (0.99998 W against 0.9999 W)
+    assert bounds[-1] > vc.cone_cell_lower(ps, rc, C, W * (1 - 1e-6))
+
+
+# ------------------------------------------------------------------ hostile values
+
+NAN, INF = float("nan"), float("inf")
+HOSTILE = [NAN, INF, -INF, MAX, -MAX, 5e-324, -5e-324, -0.0, 1e-320, "1e400", "-1/3",
+           2 ** 1100, True, None, "x", [], {}]
+
+
+def _leaves(obj, path=()):
+    """Paths of the numbers, and of the innermost lists, in a JSON value."""
+    if isinstance(obj, list):
+        out = [("list", path)] if obj and not isinstance(obj[0], list) else []
+        for k, v in enumerate(obj):
+            out += _leaves(v, path + (k,))
+        return out
+    return [("leaf", path)] if isinstance(obj, (int, float)) else []
+
+
+def _set(obj, path, value):
+    for k in path[:-1]:
+        obj = obj[k]
+    obj[path[-1]] = value
+
+
+def _hostile_parts(part, keys, rng):
+    """Forgeries of a sharp part (a mapping): in each of ``keys``, a random number made
+    each hostile value, a random innermost list made all of one hostile value or shortened,
+    every weight on one point at the float limits; the key not a list; the part not a
+    mapping."""
+    out = [[], "sharp", None]
+    for key in keys:
+        paths = _leaves(part[key])
+        lists = [p for kind, p in paths if kind == "list"]
+        nums = [p for kind, p in paths if kind == "leaf"]
+        for x in HOSTILE:
+            for where, whole in ((nums[int(rng.integers(len(nums)))], False),
+                                 (lists[int(rng.integers(len(lists)))], True)):
+                v = json.loads(json.dumps(part[key]))
+                value = x
+                if whole:   # a whole innermost list
+                    inner = v
+                    for k in where:
+                        inner = inner[k]
+                    value = [x] * len(inner)
+                if where:
+                    _set(v, where, value)
+                else:
+                    v = value
+                out.append({**part, key: v})
+        v = json.loads(json.dumps(part[key]))
+        if lists[0]:
+            _set(v, lists[0], [])
+        else:
+            v = v[:-1]
+        out.append({**part, key: v})
+        out.append({**part, key: "0" * len(part[key])})
+        for big in (MAX, 5e-324):   # every weight of each list on its first point
+            v = json.loads(json.dumps(part[key]))
+            for p_ in lists:
+                inner = v
+                for k in p_:
+                    inner = inner[k]
+                inner[:] = [big] + [0.0] * (len(inner) - 1)
+            out.append({**part, key: v})
+    return out
+
+
+def _check_quietly(fn):
+    """``fn()`` with warnings as errors: its value, or None for a CertificateFormatError."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            return fn()
+        except CertificateFormatError:
+            return None
+
+
+@pytest.mark.parametrize("mc", [False, True])
+def test_hostile_cylinder_sharp_parts_are_refused_or_only_weaken(mz_case, mc):
+    from reference.verifier.cylinder import _read_axis, lp_lower, read_cell
+    ps = mz_case[0]
+    if mc:
+        res = reference.minimum_circumscribed_cylinder(ps, max_cells=400)
+        base, v0 = json.loads(res.certificate.to_json()), res.verification
+    else:
+        _, base, v0 = mz_case
+    C, _ = _read_axis(base["claim"], ps)
+    truth = v0.upper_bound                  # an achieved zone / cylinder
+    target = v0.upper_bound - v0.slack
+    c = next(c for c in base["witness"]["cells"] if len(c) == 8 and "sharp" in c[7])
+    rng = np.random.default_rng(5)
+    refused = 0
+    for forged in _hostile_parts(c[7]["sharp"], ("split", "duals"), rng):
+        cell = c[:7] + [{**c[7], "sharp": forged}]
+        got = _check_quietly(lambda: lp_lower(ps, read_cell(cell, ps.n, mc), C, target, mc))
+        refused += got is None
+        assert got is None or got <= truth, (forged, got, truth)
+    assert refused > 10
+    # through verify: every sharp part forged at once, the honest claim is never refuted
+    for k in (0, 7, 20):
+        doc = _doc(base)
+        for cc in doc["witness"]["cells"]:
+            if len(cc) == 8 and "sharp" in cc[7]:
+                cc[7]["sharp"] = _hostile_parts(cc[7]["sharp"], ("split", "duals"),
+                                                np.random.default_rng(k))[3 + k]
+        v = _check_quietly(lambda: verify(doc, ps))
+        assert v is None or (v.verdict is not Verdict.REFUTED and v.lower_bound <= truth), v
+
+
+def test_hostile_mi_sharp_parts_are_refused_or_only_weaken(mi_case):
+    from reference.verifier.cylinder import _read_axis, read_cell
+    from reference.verifier.cylinder_mi import data_frame
+    from reference.verifier.cylinder_mi_lp import mi_lp_upper, read_mi_lp
+    ps, base, v0 = mi_case
+    C, _ = _read_axis(base["claim"], ps)
+    frame = data_frame(ps, C)
+    r0 = v0.lower_bound                     # an achieved empty cylinder
+    c = next(c for c in base["witness"]["cells"] if len(c) == 8 and "sharp" in c[7])
+    rc = read_cell(c[:7], ps.n)
+    rng = np.random.default_rng(6)
+    refused = 0
+    for forged in _hostile_parts(c[7]["sharp"], ("split", "weights", "region"), rng):
+        def upper():
+            lp = read_mi_lp({**c[7], "sharp": forged}, len(rc[6]))
+            return mi_lp_upper(ps, rc[:7] + (lp,), lp, C, frame, [5000])[0]
+        got = _check_quietly(upper)
+        refused += got is None
+        assert got is None or got >= r0, (forged, got, r0)
+    assert refused > 10
+
+
+def test_hostile_cone_sharp_pieces_are_refused_or_only_weaken(cone_cell):
+    from reference.verifier.cone_lp import tilt_of
+    P, ps, C, rc, W = cone_cell
+    t = math.tan(math.radians(30))
+    cell = _sharpened(ps, C, rc, (t - 1e-9, t + 1e-9))
+    k = next(k for k, p in enumerate(cell[8]) if "sharp" in p)
+    t_lo, t_hi = cell[7][k], cell[7][k + 1]
+    xyz, sin_hi, omc = cell_coordinates(ps, rc[:7], C)
+    T = tilt_of(sin_hi, omc)
+    piece = cell[8][k]
+    h, cb = piece["h"], piece["center"]
+    Tf = float(T)
+    xf = np.array([[float(v) for v in p] for p in xyz])
+    truth = box_min(lambda X: cone_widths(xf, cb, X), [-h, -h, -Tf, -Tf, t_lo],
+                    [h, h, Tf, Tf, t_hi], np.random.default_rng(8), samples=600, starts=2)
+    rng = np.random.default_rng(7)
+    refused = 0
+    for forged in _hostile_parts(piece, ("cut", "sharp"), rng)[3:]:
+        def bound():
+            p = vc.read_piece(forged, len(rc[6]))
+            if p[0] != "sharp":
+                return None
+            return vc.sharp_piece_bound(xyz, p, F(t_lo), F(t_hi), T, F(1.5 * W))
+        got = _check_quietly(bound)
+        refused += got is None
+        assert got is None or got <= truth * (1 + 1e-9), (forged, got, truth)
+    assert refused > 10
+    # a cell mixing a sharp piece with an LP or ring piece is refused
+    for other in ({"center": [0, 0], "h": 1e-3, "y": [1] * len(rc[6]), "z": [1] * len(rc[6])},
+                  {"ring": [0, 1, 2, 3]}):
+        mixed = cell[:8] + [cell[8][:k] + [other] + cell[8][k + 1:]]
+        with pytest.raises(CertificateFormatError):
+            vc.read_cone_cell(mixed, ps.n)
+
+
+# ------------------------------------------------------------------ exact truths at the edge
+
+def _lattice_circle(R=5525):
+    """The integer points of the circle ``x^2 + y^2 = R^2`` (5525 = 5^2 13 17: 84 of them)."""
+    out = []
+    for x in range(-R, R + 1):
+        y = math.isqrt(R * R - x * x)
+        if y * y == R * R - x * x:
+            out += [(x, y)] + ([(x, -y)] if y else [])
+    return out
+
+
+@pytest.mark.parametrize("scale, offset", [(1.0, 0.0), (2.0 ** -40, 0.0), (2.0 ** 40, 0.0),
+                                           (1.0, 2.0 ** 30)])
+def test_exact_cylinders_bound_the_exact_truth_exactly(scale, offset):
+    # integer points exactly on a cylinder about z (radius R): the zone width about z is
+    # exactly 0, the largest and the least distance exactly R; the box holds that axis, so
+    # an MZ bound above 0, an MC bound above R or an MI bound below R is false, whatever
+    # the rounding (the float parts of the sharp code: outward, checked here exactly)
+    rng = np.random.default_rng(11)
+    circ = _lattice_circle()
+    R = 5525
+    pick = [circ[k] for k in rng.choice(len(circ), 9, replace=False)]
+    z = rng.integers(-3 * R, 3 * R, 9)
+    pts = np.array([[x, y, w] for (x, y), w in zip(pick, z)], float) * scale
+    ex = [(F(x) + F(offset), F(y) + F(offset), F(w)) for x, y, w in pts]
+    P, ell, ups = _linear_model(ex, F(offset), F(offset))
+    Rs = F(R) * F(scale)
+    for h, T in ((1e-9 * R * scale, 1e-9), (1e-3 * R * scale, 1e-4)):
+        for cut in ([0.0] * 4, [h / 3, -h / 5, T / 7, -T / 2]):
+            for mc in (False, True):
+                best, sharp = cylinder_best(pts, h, T, cut, mc)
+                got = sharp_lower(ell, ups, P, F(h), F(T), sharp, mc)
+                assert got is not None and got <= (Rs if mc else 0), (mc, h, T, got, best)
+            mi = [((p[0] - F(offset), p[1] - F(offset)), p[2]) for p in ex]
+            up = sharp_box_upper(mi, F(h), F(T), [], mi_best(pts, h, T, [], cut)[1])
+            assert up is not None and up >= Rs, (h, T, up)
+    # the adversary has power: on the larger box too it is within 1e-6 of the exact values
+    assert got > Rs * (1 - F(1, 10 ** 6)) and up < Rs * (1 + F(1, 10 ** 6))
+
+
+def test_an_exact_cone_of_zero_width_passes_no_positive_target():
+    # rational points exactly on the cone rho = 3 + z / 2 (rings of the lattice circle,
+    # scaled): the width about it is 0, so no sharp piece whose box holds it may pass any
+    # V > 0, here the least positive float, with the adversary's weights at four cuts
+    circ = _lattice_circle()
+    rng = np.random.default_rng(12)
+    R, t = 5525, F(1, 2)
+    pts = []
+    for z in (-2, 0, 1, 3):
+        rho = 3 + t * z
+        for k in rng.choice(len(circ), 3, replace=False):
+            x, y = circ[k]
+            pts.append((F(x) * rho / R, F(y) * rho / R, F(z)))
+    xf = np.array([[float(v) for v in p] for p in pts])
+    assert float(cone_widths(xf, (0, 0), [0, 0, 0, 0, 0.5])[0]) < 1e-14
+    tiny = F(5e-324)
+    for h, T, dt in ((1e-12, 1e-12, 1e-12), (1e-6, 1e-6, 1e-6), (1e-2, 1e-3, 1e-2)):
+        lo, hi = [-h, -h, -T, -T, 0.5 - dt], [h, h, T, T, 0.5 + dt]
+        for cut in _cuts(np.random.default_rng(13), lo, hi):
+            V, pairs = cone_best(xf, (0, 0), h, T, lo[4], hi[4], cut)
+            assert V < 1e-12
+            assert not sharp_holds(pts, (F(0), F(0)), F(h), F(T), F(lo[4]), F(hi[4]),
+                                   [F(c) for c in cut], pairs, tiny)
