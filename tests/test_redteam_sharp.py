@@ -726,12 +726,13 @@ def test_hostile_cylinder_sharp_parts_are_refused_or_only_weaken(mz_case, mc):
     c = next(c for c in base["witness"]["cells"] if len(c) == 8 and "sharp" in c[7])
     rng = np.random.default_rng(5)
     refused = 0
-    for forged in _hostile_parts(c[7]["sharp"], ("split", "duals"), rng):
+    forgeries = _hostile_parts(c[7]["sharp"], ("split", "duals"), rng)
+    for forged in forgeries:
         cell = c[:7] + [{**c[7], "sharp": forged}]
         got = _check_quietly(lambda: lp_lower(ps, read_cell(cell, ps.n, mc), C, target, mc))
         refused += got is None
         assert got is None or got <= truth, (forged, got, truth)
-    assert refused > 10
+    assert 10 < refused < len(forgeries) - 10     # both kinds, refused and bounded
     # through verify: every sharp part forged at once, the honest claim is never refuted
     for k in (0, 7, 20):
         doc = _doc(base)
@@ -755,14 +756,15 @@ def test_hostile_mi_sharp_parts_are_refused_or_only_weaken(mi_case):
     rc = read_cell(c[:7], ps.n)
     rng = np.random.default_rng(6)
     refused = 0
-    for forged in _hostile_parts(c[7]["sharp"], ("split", "weights", "region"), rng):
+    forgeries = _hostile_parts(c[7]["sharp"], ("split", "weights", "region"), rng)
+    for forged in forgeries:
         def upper():
             lp = read_mi_lp({**c[7], "sharp": forged}, len(rc[6]))
             return mi_lp_upper(ps, rc[:7] + (lp,), lp, C, frame, [5000])[0]
         got = _check_quietly(upper)
         refused += got is None
         assert got is None or got >= r0, (forged, got, r0)
-    assert refused > 10
+    assert 10 < refused < len(forgeries) - 10     # both kinds, refused and bounded
 
 
 def test_hostile_cone_sharp_pieces_are_refused_or_only_weaken(cone_cell):
@@ -782,7 +784,8 @@ def test_hostile_cone_sharp_pieces_are_refused_or_only_weaken(cone_cell):
                     [h, h, Tf, Tf, t_hi], np.random.default_rng(8), samples=600, starts=2)
     rng = np.random.default_rng(7)
     refused = 0
-    for forged in _hostile_parts(piece, ("cut", "sharp"), rng)[3:]:
+    forgeries = _hostile_parts(piece, ("cut", "sharp"), rng)[3:]
+    for forged in forgeries:
         def bound():
             p = vc.read_piece(forged, len(rc[6]))
             if p[0] != "sharp":
@@ -791,7 +794,7 @@ def test_hostile_cone_sharp_pieces_are_refused_or_only_weaken(cone_cell):
         got = _check_quietly(bound)
         refused += got is None
         assert got is None or got <= truth * (1 + 1e-9), (forged, got, truth)
-    assert refused > 10
+    assert 10 < refused < len(forgeries) - 10     # both kinds, refused and bounded
     # a cell mixing a sharp piece with an LP or ring piece is refused
     for other in ({"center": [0, 0], "h": 1e-3, "y": [1] * len(rc[6]), "z": [1] * len(rc[6])},
                   {"ring": [0, 1, 2, 3]}):
