@@ -630,9 +630,12 @@ def test_a_cone_cell_with_the_adversary_s_sharp_pieces_never_passes_the_achieved
             lb = vc.cone_cell_lower(ps, cell, C, V)
         assert lb <= W, (V, lb, W)
         bounds.append(lb)
-    # the adversary has power: its sharp pieces lift the honest target's bound above the
-    # tilt pieces' (0.99998 W against 0.9999 W)
-    assert bounds[-1] > vc.cone_cell_lower(ps, rc, C, W * (1 - 1e-6))
+    # the adversary has power: at the honest target a sharp piece passes its vertex test
+    from reference.verifier.cone_lp import tilt_of
+    xyz, sin_hi, omc = cell_coordinates(ps, rc[:7], C)
+    V = F(W * (1 - 1e-6))
+    assert any(vc.sharp_piece_bound(xyz, p, lo, hi, tilt_of(sin_hi, omc), V) == V
+               for lo, hi, p in zip(cell[7], cell[7][1:], cell[8]) if p[0] == "sharp")
 
 
 # ------------------------------------------------------------------ hostile values
@@ -867,3 +870,74 @@ def test_an_exact_cone_of_zero_width_passes_no_positive_target():
             assert V < 1e-12
             assert not sharp_holds(pts, (F(0), F(0)), F(h), F(T), F(lo[4]), F(hi[4]),
                                    [F(c) for c in cut], pairs, tiny)
+
+
+def _coarse_cone_certificate(P, sharp, level=8):
+    """A cone.MZ certificate of the solver's claim whose cells cover the directions with
+    few squares: the two other faces whole, on the axis' face the siblings of the path of
+    squares down to ``level`` (one LP piece each) and the ``level`` square holding the
+    axis direction, expanded at it, with a tilt piece and the piece ``sharp(s)`` about the
+    claimed ``t'``.  Every verifier step of a sharp piece runs, in about a second."""
+    from reference.solvers.cone._zone import exact_zone, slp
+    ps = reference.validate_points(P, dim=3)
+    ls = reference.least_squares_cone(ps)
+    o, a, psi = slp(ps.values, np.array(ls.axis_point), np.array(ls.axis_direction),
+                    ls.half_angle)
+    claim, top, bot, C = exact_zone(ps, o, a, psi)
+    sub = sorted(set(range(0, ps.n, 4)) | set(top) | set(bot))[:12]
+    s = len(sub)
+    f = int(np.argmax(np.abs(a)))
+    st = [float(a[k] / a[f]) for k in range(3) if k != f]
+    u = a if a[2] >= 0 else -a
+    X, Y = float(u[0] / (1 + u[2])), float(u[1] / (1 + u[2]))
+    tan = math.tan(psi) * (1 if a @ u > 0 else -1)
+    lp = {"center": [0.0, 0.0], "h": 1.0, "y": [1.0] * s, "z": [1.0] * s}
+    cells = [[g, 0, 0, 0, 0.0, 0.0, sub, [-1.0, 1.0], [lp]] for g in range(3) if g != f]
+    for k in range(1, level + 1):
+        side = 2.0 / (1 << k)
+        here = [int((x + 1) / side) for x in st]
+        for di in range(2):
+            for dj in range(2):
+                i, j = 2 * (here[0] >> 1) + di, 2 * (here[1] >> 1) + dj
+                if [i, j] != here:
+                    cells.append([f, k, i, j, 0.0, 0.0, sub, [-1.0, 1.0], [lp]])
+    tilt = {"center": [0.0, 0.0], "h": 1e-2, "duals": [[[1.0] * s, [1.0] * s]] * 5}
+    lo, hi = sorted([0.0, tan - 1e-3])[0], tan + 1e-3
+    breaks, pieces = ([min(lo, -1e-3), tan - 1e-3, tan + 1e-3, max(hi, 1e-3) + 1],
+                      [tilt, sharp(s, tan), tilt])
+    cells.append([f, level, *here, X, Y, sub, breaks, pieces])
+    doc = {"schema": "tolerance.certificate/1", "kind": "cone.MZ", "n_points": ps.n,
+           "points_sha256": ps.sha256(),
+           "claim": {k: ([str(F(x)) for x in val] if isinstance(val, list) else
+                         (str(F(val)) if isinstance(val, float) else val))
+                     for k, val in claim.items()},
+           "witness": {"contacts_outer": top, "contacts_inner": bot, "cells": cells}}
+    return ps, doc
+
+
+def test_whole_cone_certificates_with_sharp_pieces_verify_quietly(monkeypatch):
+    import reference.verifier.cone_sharp as cs
+    from test_cone_mz import two_cones
+    P = two_cones(w=1e-3, n_ring=5, rings=3, interior=4, seed=3)
+    calls = []
+    holds = cs.sharp_holds
+    monkeypatch.setattr(cs, "sharp_holds", lambda *a, **k: calls.append(1) or holds(*a, **k))
+
+    def piece(y, z, cut, h=1e-2):
+        return lambda s, tan: {"center": [0.0, 0.0], "h": h,
+                               "duals": [[[1.0] * s, [1.0] * s]] * 5,
+                               "cut": [tan if c == "t" else c for c in cut],
+                               "sharp": [[[y] * s, [z] * s]] * 32}
+    for sharp, ok in ((piece(1.0, 1.0, [0.0] * 4 + ["t"]), True),
+                      (piece(MAX, 5e-324, [MAX, -MAX, MAX, -MAX, MAX]), True),
+                      (piece(5e-324, MAX, [5e-324] * 5, h=5e-324), True),
+                      (piece(1.0, 1.0, [NAN] * 5), False),
+                      (piece(-1.0, 1.0, [0.0] * 5), False)):
+        ps, doc = _coarse_cone_certificate(P, sharp)
+        v = _check_quietly(lambda: verify(doc, ps))
+        if not ok:
+            assert v is None       # a CertificateFormatError, nothing else
+            continue
+        assert v.verdict is Verdict.UNDECIDED, v.reason
+        assert 0 <= v.lower_bound <= v.upper_bound
+    assert len(calls) >= 2        # the sharp vertex test ran inside verify
