@@ -276,3 +276,17 @@ def test_tampered_sharp_weights_never_certify_against_the_brute_force(sharp_case
     gap = float(doc["claim"]["r_outer"]) - float(doc["claim"]["r_inner"])
     doc["claim"]["r_outer"] = float(doc["claim"]["r_outer"]) - gap * 1e-6
     assert verify(doc, P).verdict is Verdict.REFUTED
+
+
+def test_many_dense_sharp_cells_are_refused_by_the_work_budget(sharp_case):
+    # a sharp part costs about what a first-order cell's s^4 candidates do, so it counts
+    # s^4: 200 cells of 24 points with dense weights answer undecided before any is read
+    P, res, _ = sharp_case
+    doc = json.loads(res.certificate.to_json())
+    dense = [[[1.0] * 24, [1.0] * 24]]
+    part = {"center": [0.0, 0.0], "h": 1e-3, "duals": dense * 5,
+            "sharp": {"split": [0.0] * 4, "duals": dense * SUBBOXES}}
+    cell = doc["witness"]["cells"][0][:6] + [list(range(24)), part]
+    doc["witness"]["cells"] = [cell] * 200
+    ver = verify(doc, P)
+    assert ver.verdict is Verdict.UNDECIDED and "units of work" in ver.reason

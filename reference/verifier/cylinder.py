@@ -331,7 +331,9 @@ def _read_cells(wit, n, mc=False):
         return None, f"{len(cells)} cells: more than the verifier's limit of {MAX_CELLS}"
     out = [read_cell(c, n, mc) for c in cells]
     big = max(len(c[6]) for c in out)
-    work = sum(len(c[6]) ** (4 if c[7] is None else 2) for c in out)
+    # an LP cell costs O(s^2), its sharp part (16 weight pairs, 256 vertices) about what
+    # a first-order cell's s^4 candidates do
+    work = sum(len(c[6]) ** (2 if c[7] is not None and c[7][4] is None else 4) for c in out)
     if big > MAX_CELL_SUBSET or work > CELL_BUDGET:
         return None, (f"the cells ask for {work} units of work (limit {CELL_BUDGET}, at most "
                       f"{MAX_CELL_SUBSET} points a cell)")
