@@ -559,6 +559,9 @@ def test_mi_certificates_suboptimal_or_with_the_adversary_s_sharp_parts(mi_case)
     v = _quiet_verify(turned, ps)
     if v.verdict is not Verdict.REFUTED:    # (the contacts may change with the axis)
         assert v.verdict is not Verdict.CERTIFIED, v.reason
+    wider = _doc(base)                      # a claimed radius 1e-9 above the least distance
+    wider["claim"]["radius"] = str(F(base["claim"]["radius"]) * (1 + F(1, 10 ** 9)))
+    assert _quiet_verify(wider, ps).verdict is Verdict.REFUTED
 
 
 @pytest.mark.parametrize("scale", [F(1, 2), F(0)])
