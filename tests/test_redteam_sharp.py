@@ -20,13 +20,17 @@ Whole certificates: the cylinder MZ, MC and MI certificates of the solvers (whic
 sharp parts) with the claim narrowed by 1e-9 relative, the axis moved, or a valid but
 suboptimal claim, also with the sharp parts re-optimised by the adversary for it, are
 never ``certified``; hostile values in the sharp parts give ``CertificateFormatError`` or
-an honest bound, never another exception or a numpy warning.  The cone's whole
+an honest bound, never another exception or a numpy warning.  The cone's certified
 certificate costs ~2 CPU minutes to build, so the cone is attacked at the cell level
 (:func:`reference.verifier.cone_cells.cone_cell_lower`, what ``verify`` takes the least
-of) at the constructed optimum with the target of a suboptimal claim.
+of) at the constructed optimum with the targets of suboptimal claims, and through
+``verify`` with a certificate of few cells (undecided) carrying hostile sharp pieces.
+Exact truths at the float edge: lattice points exactly on a cylinder (scaled by 2^-40,
+2^40, offset by 2^30) and rational points exactly on a cone, where the true width is 0.
 
 No false bound was found (the longer searches: /tmp/h4/REDTEAM_FINDINGS.md); every test
-here fails on one.
+here fails on one.  Found by the whole-certificate attacks: a valid MI claim of a smaller
+radius (even 0) came back certified (finding 1, fixed in 3f6f92d; the test below).
 """
 
 from __future__ import annotations
