@@ -209,30 +209,32 @@ def test_a_forged_piece_in_a_cell_is_refused_or_weakens():
         read_cone_cell(mixed, 5)
 
 
+#: the constructed cone of the end-to-end test: 65 points exactly on (45) or between (20)
+#: two coaxial 30-degree cones of normal separation ``W`` (the zone is at most ``W``; a
+#: certified bracket at ``W`` confirms the construction independently of the solver)
+W, CONE = 1e-3, dict(w=1e-3, seed=1, length=40.0)
+
+
 @pytest.fixture(scope="module")
-def certified():
+def certified(tmp_path_factory):
+    """The constructed cone written as text, read back as the CLI reads it (exact
+    decimals), and its bracket."""
     import reference
-    P = two_cones(w=1e-3, seed=1)
-    return P, reference.minimum_zone_cone(P, max_cells=CELLS)
-
-
-#: the cells the constructed cone needs to close (docs/cones.md, "Sharp pieces")
-CELLS = 300
+    from tolerance.io import read_points
+    pf = tmp_path_factory.mktemp("cone") / "p.csv"
+    np.savetxt(pf, two_cones(**CONE), delimiter=",", fmt="%.17g")
+    ps = read_points(pf, dim=3)
+    return pf, ps, reference.minimum_zone_cone(ps, max_cells=300)
 
 
 @pytest.mark.slow
 def test_the_constructed_cone_is_certified_and_survives_json_and_the_cli(certified, tmp_path):
-    from reference.exact.points import validate_points
-    P, res = certified
+    pf, ps, res = certified
     assert res.verdict is Verdict.CERTIFIED, res.message
     lo, hi = res.bounds
-    assert lo <= 1e-3 * (1 + 1e-12) and hi >= 1e-3 * (1 - 1e-12)   # the constructed width
-    ps = validate_points(P, dim=3)
-    cert = Certificate.from_json(res.certificate.to_json())
-    assert verify(cert, ps).verdict is Verdict.CERTIFIED
-    pf, cf = tmp_path / "p.csv", tmp_path / "c.json"
-    np.savetxt(pf, P, delimiter=",", fmt="%.17g")
-    cf.write_text(res.certificate.to_json())
+    assert lo <= W + 1e-13 and hi >= W - 1e-13   # the constructed width, float rounding
+    cf = tmp_path / "c.json"
+    cf.write_text(res.certificate.to_json())       # JSON round trip through the CLI
     run = subprocess.run([sys.executable, "-m", "tolerance", "verify", str(cf), str(pf)],
                          capture_output=True, text=True)
     assert run.returncode == 0 and "certified" in run.stdout, run.stdout + run.stderr
@@ -240,9 +242,7 @@ def test_the_constructed_cone_is_certified_and_survives_json_and_the_cli(certifi
 
 @pytest.mark.slow
 def test_tampered_claims_are_never_certified(certified):
-    from reference.exact.points import validate_points
-    P, res = certified
-    ps = validate_points(P, dim=3)
+    pf, ps, res = certified
     base = json.loads(res.certificate.to_json())
     narrowed = json.loads(json.dumps(base))
     so, si = Fraction(narrowed["claim"]["s_outer"]), Fraction(narrowed["claim"]["s_inner"])
