@@ -191,9 +191,14 @@ def sharp_piece_bound(xyz, piece, t_lo: Fraction, t_hi: Fraction, T: Fraction, V
     ...        (F(0), F(-1), F(0)), (F(1), F(0), F(2)), (F(0), F(1), F(2)),
     ...        (F(-1), F(0), F(2)), (F(0), F(-1), F(2)), (F(1, 2), F(0), F(1))]
     >>> y, z = [F(1)] + [F(0)] * 8, [F(0)] * 8 + [F(1)]
-    >>> piece = ("sharp", (F(0), F(0)), F(1, 1000), [(y, z)] * 5, [F(0)] * 5, [(y, z)] * 32)
-    >>> b = sharp_piece_bound(pts, piece, F(0), F(1, 1000), F(1, 1000), F(1, 4))
-    >>> b is None or b <= F(1, 4)
+    >>> def piece(h):
+    ...     return ("sharp", (F(0), F(0)), h, [(y, z)] * 5, [F(0)] * 5, [(y, z)] * 32)
+    >>> sharp_piece_bound(pts, piece(F(1, 1000)), F(0), F(1, 1000), F(1, 1000), F(1, 4))
+    Fraction(1, 4)
+
+    On a box of ``h = 2`` a vertex fails and the tilt piece's bound is what is left:
+
+    >>> sharp_piece_bound(pts, piece(F(2)), F(0), F(1, 1000), F(1, 1000), F(1, 4)) < 0
     True
     """
     _, cbar, h, duals, cut, pairs = piece
