@@ -48,8 +48,9 @@ RING_BUDGET = 20_000_000
 MAX_PIECES_TOTAL = 4000
 
 
-#: most sharp pieces over all cells (each checks 32 x 32 vertices in rationals)
-MAX_SHARP_PIECES = 400
+#: most sharp pieces over all cells (each checks up to 32 x 32 vertices in rationals, about
+#: 0.1 s at 24 points: a forged certificate costs at most ~20-50 s)
+MAX_SHARP_PIECES = 160
 
 
 def read_cone_cell(c, n: int):

@@ -22,8 +22,8 @@ from reference.solvers.cone._tilt import tilt_piece
 from reference.solvers.cylinder._common import _cell_geometry, _chart, _stereo
 from reference.verifier.circle import closing_target, slack_of
 from reference.verifier.cone_cells import (cone_cell_lower, far_pair, MAX_PIECES, MAX_PIECES_TOTAL,
-                                           piece_bound, read_cone_cell, read_piece, ring_bound,
-                                           tail_bound)
+                                           MAX_SHARP_PIECES, piece_bound, read_cone_cell,
+                                           read_piece, ring_bound, tail_bound)
 from reference.verifier.cone_lp import tilt_of
 from reference.verifier.cylinder import MAX_CELL_SUBSET, MAX_CELLS, MAX_LEVEL
 from reference.verifier.cylinder_cells import (cell_angle, cell_coordinates, cell_corners,
@@ -334,7 +334,9 @@ def branch_and_bound(ps: PointSet, C, o, a, psi, upper: float, sub, *, max_cells
                 heapq.heappush(heap, (lb, count, cell))
     while heap and heap[0][0] < target:
         pieces = sum(len(c[8]) for _, _, c in heap)
-        if len(heap) + 3 > max_cells or pieces + 4 * MAX_PIECES > MAX_PIECES_TOTAL or (
+        sharp = sum("sharp" in p for _, _, c in heap for p in c[8])
+        if len(heap) + 3 > max_cells or pieces + 4 * MAX_PIECES > MAX_PIECES_TOTAL or \
+                sharp + 8 > MAX_SHARP_PIECES or (
                 time_budget is not None and time.monotonic() - t_start > time_budget):
             break
         lb, _, cell = heapq.heappop(heap)
