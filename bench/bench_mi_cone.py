@@ -17,14 +17,14 @@ Each time is the method end to end: validation, solve and, for MI and MZ, the ve
 check of the certificate.  ``--cells`` takes several budgets for MI: the proved gap after
 each shows how the bracket closes with time.
 
-``--bores`` instead runs the ten synthetic bores of tests/test_cylinder_mi.py (40 points,
-radius 10^U(-1,2), length 0.8-3 radii, lobing / taper / bend, form 10^U(-6,-3) of the
-radius, rotated and offset) with each budget of ``--cells``: verdict, cells used, relative
-gap and CPU time per bore (solve and verification).
+``--bores`` instead runs the synthetic bores of tests/test_cylinder_mi.py (seeds 0-15 by
+default, ``--seeds``; 40 points, radius 10^U(-1,2), length 0.8-3 radii, lobing / taper /
+bend, form 10^U(-6,-3) of the radius, rotated and offset) with each budget of ``--cells``:
+verdict, cells used, relative gap and CPU time per bore (solve and verification).
 
 Run: python bench/bench_mi_cone.py [--clock cpu|wall] [--cells 100,400] [--short]
      [--cone-cells 3] [--only mi|cone] [n ...]   (default n: 1000 100000 1000000)
-     python bench/bench_mi_cone.py --bores [--cells 400,1000]
+     python bench/bench_mi_cone.py --bores [--cells 400,1000] [--seeds 16]
 """
 
 import argparse
@@ -64,13 +64,13 @@ def line(name, n, dt, base, res):
             f"(pass {base * 1e3:.3f} ms) verdict={verdict}{gap}")
 
 
-def ten_bores(budgets, clock):
-    """The ten bores of tests/test_cylinder_mi.py with each cell budget."""
+def ten_bores(budgets, clock, seeds=16):
+    """The bores ``0 .. seeds - 1`` of tests/test_cylinder_mi.py with each cell budget."""
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
     from test_cylinder_mi import bore as test_bore
     for cells in budgets:
         closed, total = 0, 0.0
-        for seed in range(10):
+        for seed in range(seeds):
             P, _ = test_bore(seed)
             t0 = clock()
             res = reference.maximum_inscribed_cylinder(P, max_cells=cells)
@@ -81,7 +81,8 @@ def ten_bores(budgets, clock):
             gap = "none" if hi is None else f"{(hi - lo) / lo:.2g}"
             print(f"bore {seed} budget={cells:>5} cells={res.nit:>4} verdict={res.verdict.value:<10}"
                   f" gap/lo={gap:<8} time={dt:6.2f}s", flush=True)
-        print(f"budget {cells}: {closed} of 10 certified, {total:.1f} s in all", flush=True)
+        print(f"budget {cells}: {closed} of {seeds} certified, {total:.1f} s in all",
+              flush=True)
 
 
 def main(argv=None):
@@ -92,14 +93,15 @@ def main(argv=None):
     p.add_argument("--cone-cells", type=int, default=3)
     p.add_argument("--short", action="store_true", help="also a short bore (L = 0.8 r)")
     p.add_argument("--only", choices=("mi", "cone"))
-    p.add_argument("--bores", action="store_true", help="the ten test bores instead")
+    p.add_argument("--bores", action="store_true", help="the test bores instead")
+    p.add_argument("--seeds", type=int, default=16, help="with --bores: bores 0 .. seeds-1")
     args = p.parse_args(argv)
     set_clock(args.clock)
     clock = CLOCKS[args.clock]
     budgets = [int(c) for c in args.cells.split(",")]
     if args.bores:
         reference.maximum_inscribed_cylinder(bore(200, seed=1), max_cells=60)  # warm-up
-        ten_bores(budgets, clock)
+        ten_bores(budgets, clock, args.seeds)
         return
     reference.maximum_inscribed_cylinder(bore(200, seed=1), max_cells=60)  # warm-up
     reference.least_squares_cone(data("cone", 200, seed=1))

@@ -85,8 +85,10 @@ def oracle(P, a, spans=(1e-3, 1e-4, 1e-5)):
     return best
 
 
-#: two of the ten bores of bench/bench_mi_cone.py --bores (both certify in < 300 cells)
-SEEDS = (2, 9)
+#: three of the bores of bench/bench_mi_cone.py --bores (each certifies in < 150 cells;
+#: bore 4's cells about the optimum closed only at ~1e-6 rad before the sharp boxes, and it
+#: stayed undecided with 400 cells)
+SEEDS = (2, 4, 9)
 
 
 @pytest.fixture(scope="module")

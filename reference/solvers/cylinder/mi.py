@@ -5,8 +5,12 @@ The axis: from the start axis of the other cylinder solvers, a sequential LP on 
 linearised distances maximises the least distance (trust region, scaled variables, an active
 set of the nearest points).  The cells: a branch and bound over axis directions that splits
 the cell with the largest upper bound; each cell's subset grows by exchange (the data point
-nearest to the centre where the subset leaves the largest empty circle joins it).  Nothing
-here is trusted: :func:`reference.verify` checks the certificate before it is returned.
+nearest to the centre where the subset leaves the largest empty circle joins it).  Near the
+optimum and on a short bore's far cells an LP cell (:mod:`reference.solvers.cylinder.mi_lp`)
+keeps the offset and tilt as variables; where its box limits it gets the sharp part (16
+sub-boxes about the subset's local optimum, :mod:`reference.verifier.cylinder_mi_sharp`).
+Nothing here is trusted: :func:`reference.verify` checks the certificate before it is
+returned.
 """
 
 from __future__ import annotations
@@ -37,6 +41,10 @@ from reference.verifier.cylinder_mi import (G_DIRS, MAX_MI_CELL_SUBSET, spread_p
 #: region's multipliers an LP cell also bounds the far cells of a short bore, whose
 #: largest empty circle sits on the boundary of the projected hull)
 LP_MAX_SIN = 0.3
+
+
+#: most points the start's short sequential LPs run on (an even sample above it)
+START_SAMPLE = 20_000
 
 
 def slp_inscribed(v, o, a, iters: int = 200, active: int = 200):
@@ -101,7 +109,10 @@ def _start(v):
     Kasa centre of the projections), from :func:`start_axis` and from the three most
     circular projections among 64 directions spread over the half sphere: a short bore's
     most circular projection need not be along its axis, and for a length near ``sqrt 6``
-    radii the inertia tensor is nearly isotropic (its axes are then arbitrary)."""
+    radii the inertia tensor is nearly isotropic (its axes are then arbitrary).  Above
+    :data:`START_SAMPLE` points the short LPs run on an even sample (the full sequential
+    LP that follows refines the chosen start on every point)."""
+    vs = v[::-(-len(v) // START_SAMPLE)]
     c = v - v.mean(axis=0)
     _, vecs = np.linalg.eigh(c.T @ c)
     starts = [start_axis(v)]
@@ -129,8 +140,8 @@ def _start(v):
         starts.append((v.mean(axis=0) + cx * e1 + cy * e2, a))
     best = None
     for o, a in starts:
-        o, a = slp_inscribed(v, o, a, iters=25)
-        val = float(distances(v, o, a)[0].min())
+        o, a = slp_inscribed(vs, o, a, iters=25)
+        val = float(distances(vs, o, a)[0].min())
         if best is None or val > best[0]:
             best = (val, o, a)
     return best[1], best[2]
