@@ -297,6 +297,17 @@ def _holds(f, k, i, j, star):
     return fs == f and s_lo <= ss <= s_lo + side and t_lo <= ts <= t_lo + side
 
 
+def _disc_holds(u, sin_d, star) -> bool:
+    """Is the line of unit ``star`` (the claimed direction) within the cell's angular
+    radius (sine ``sin_d``) of the cell's direction ``u``?  A first-order bound holds for
+    every axis within that angle of ``u`` (the verifier's rotation argument), the claimed
+    axis among them, so it is at most the claimed width, and it loses the displacement
+    ``2 max e_i ~ L sin_d`` where the claimed width is the least: such a cell closes only
+    with an LP or sharp part, whose loss is second order (floats: a test that decides
+    where the branch and bound spends its work, not a bound)."""
+    return math.acos(min(abs(float(u @ star)), 1.0)) < math.asin(min(sin_d, 1.0))
+
+
 def _cell_direction(f, k, i, j, star):
     side = 2.0 / (1 << k)
     s_lo, t_lo = -1 + i * side, -1 + j * side
@@ -452,8 +463,13 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
         X, Y, u, sin_d = _cell_geometry(f, k, i, j, star)
         if not math.isfinite(sin_d):
             return -math.inf, [f, k, i, j, X, Y, list(glob)]
-        # the exchange's small subset first (the verifier's cost grows as its size^4); the
-        # extremes about the Kasa centre with the claim's contacts if it stopped short
+        if _disc_holds(u, sin_d, uf_star):
+            # no first-order bound of this cell can reach the target (_disc_holds): only
+            # an LP or sharp part can close it, else it is split
+            return _near_claim(f, k, i, j, X, Y, u, sin_d, -math.inf,
+                               [f, k, i, j, X, Y, _cell_subset(v, pool, glob, u, method,
+                                                               k_sub)])
+        # the exchange's small subset first (the verifier's cost grows as its size^4)
         first = _cell_subset(v, pool, [], u, method, 3 if method == "MZ" else 2)
         # a 2-D value this far above the target closes the cell whatever the rest of the
         # pool: the displacement over the pool (an upper bound of the subset's) and a
@@ -467,12 +483,6 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
             return lb, cell
         if value is None:  # the exchange stopped short of the pool's 2-D value
             short = sub
-            sub = _cell_subset(v, pool, glob, u, method, k_sub)
-            est = _estimate(v, sub, u, of, sin_d, method)
-            if est > lb:
-                lb, cell = est, [f, k, i, j, X, Y, sub]
-            if lb >= target:
-                return lb, cell
             if method == "MZ" and sin_d > WIDE_SIN:
                 # a wide cell: the exchange goes on to WIDE_CAP points (a 14-point cell
                 # verifies in about the time of two 10-point cells, its four children
@@ -484,6 +494,9 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
                     lb, cell = est, [f, k, i, j, X, Y, sub]
                 if lb >= target:
                     return lb, cell
+        return _near_claim(f, k, i, j, X, Y, u, sin_d, lb, cell)
+
+    def _near_claim(f, k, i, j, X, Y, u, sin_d, lb, cell):
         # a cell near the claimed direction: expanded at the claimed axis, with sharp
         # sub-boxes (a failure at one angle skips the cells at least that far)
         reach = min(SHARP_MAX_SIN, sharp_fail[0])

@@ -311,14 +311,22 @@ def propose_sharp(ps, cell, C, method: str, target: float, slack: float, R: floa
     if got is None:
         return None
     pts, sin_hi, omc_hi, T, A3 = got
-    best, e, seen = None, -4, set()
+    best, e, seen, short = None, -4, set(), None
     # a smaller box has a smaller Q (the sharp part), a larger one clears the faces' g(1):
-    # from 1e-4 of the radius, down when the sharp estimate fails, up when the rest does
+    # from 1e-4 of the radius, down when the sharp estimate fails, up when the rest does;
+    # down no further once the estimate's shortfall shrinks only in proportion to the box
+    # (a shortfall ~ c h stays one for every smaller box: measured, the sharp estimate of
+    # a cell too wide for its tilt's curvature falls short by 7e-6, 7e-7, 7e-8, 7e-9 at h
+    # = 1e-4 .. 1e-7 of the radius)
     while -7 <= e <= -1 and e not in seen:
         seen.add(e)
         h = 10.0 ** e * R
         sw = _sharp_weights(A3, h, T, mc, slack / 8)
         if sw is None or sw[0] < target:
+            miss = math.inf if sw is None else target - sw[0]
+            if short is not None and miss > short / 20:
+                break
+            short = miss
             e -= 1
             continue
         faces = [_solve(A3, np.zeros(2), h, T, mc, fix) for fix in FACES]
