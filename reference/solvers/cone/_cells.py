@@ -171,7 +171,13 @@ def _breaks(t_star, b0, bm, width=0.01):
 
 def near_star(f, k, i, j, star, reach: float = 1.0) -> bool:
     """Is the chart point ``star`` (the claimed direction) in the cell's square widened by
-    ``reach`` sides on each side?"""
+    ``reach`` sides on each side?
+
+    Examples
+    --------
+    >>> near_star(2, 3, 4, 4, (2, [0.1, 0.1])), near_star(2, 3, 0, 0, (2, [0.1, 0.1]))
+    (True, False)
+    """
     side = 2.0 / (1 << k)
     fs, (ss, ts) = star
     s_lo, t_lo = -1 + i * side, -1 + j * side
@@ -182,7 +188,14 @@ def near_star(f, k, i, j, star, reach: float = 1.0) -> bool:
 def star_geometry(f, k, i, j, star):
     """The cell's geometry (``X, Y, u, sin_d``, as ``_cell_geometry``) expanded at the
     claimed direction ``star`` instead of the cell's centre (the verifier bounds the angle
-    to the cell's corners from any direction)."""
+    to the cell's corners from any direction).
+
+    Examples
+    --------
+    >>> X, Y, u, sin_d = star_geometry(2, 3, 4, 4, (2, [0.1, 0.1]))
+    >>> round(X, 6), [round(float(c), 4) for c in u], round(sin_d, 4)
+    (0.049752, [0.099, 0.099, 0.9901], 0.198)
+    """
     fs, (ss, ts) = star
     w = [ss, ts]
     w.insert(fs, 1.0)

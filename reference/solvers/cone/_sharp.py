@@ -135,7 +135,20 @@ def sharp_piece(P, w, xyz_q, Tq: Fraction, t_lo: float, t_hi: float, t_c: float,
     exact ones) and the verifier's exact bound of it: ``(bound, piece dict)``, or ``None``
     when no box found passes.  Boxes tried: one holding every offset the far-offset
     exclusion leaves (no face weights needed), then smaller ones with the tilt piece's face
-    weights (:func:`reference.solvers.cone._tilt.tilt_lp`)."""
+    weights (:func:`reference.solvers.cone._tilt.tilt_lp`).
+
+    Examples
+    --------
+    Two rings of the cylinder ``r = 1`` and a point at ``r = 1/2`` between them (``D = 1/2``
+    at ``t' = 0``), the target ``1/4``:
+
+    >>> P = np.array([[1.0, 0], [0, 1], [-1, 0], [0, -1]] * 2 + [[0.5, 0]])
+    >>> w = np.array([0.0] * 4 + [2.0] * 4 + [1.0])
+    >>> xyz = [(Fraction(x), Fraction(y), Fraction(z)) for (x, y), z in zip(P, w)]
+    >>> bound, d = sharp_piece(P, w, xyz, Fraction(1, 1000), -1e-3, 1e-3, 0.0, 0.25, 1e-12)
+    >>> bound, len(d["sharp"])
+    (0.25, 32)
+    """
     s = len(w)
     T = float(Tq)
     tm = max(abs(t_lo), abs(t_hi))
