@@ -63,6 +63,9 @@ takes the least over pieces, tails and cells, and certifies when it reaches its 
 ``V`` (the verified upper bound less the slack), so a piece returning ``V`` is what a
 piece holding the optimum must return.  Nothing depends on ``c`` being the optimum: any
 cut and weights are valid (a forged one fails a vertex, and the piece falls back).
+The verifier drops weights below ``2^-60`` of their vector's largest and rounds the cut to
+about ``2^-60`` of its interval (:func:`_relative`, :func:`_coarse`): valid for the same
+reason, and it bounds the rationals' size against denormal-perturbed forgeries.
 """
 
 from __future__ import annotations
@@ -108,6 +111,33 @@ def _subbox(b: int, lo, hi, cut):
     return [(lo[k], cut[k]) if not (b >> k) & 1 else (cut[k], hi[k]) for k in range(5)]
 
 
+#: weights below this fraction of their vector's largest are dropped, and a cut is rounded
+#: to this fraction of its interval (any weights and cut are valid, so this only bounds the
+#: size of the rationals: forged denormal perturbations cost 13 times an honest piece)
+COARSE = Fraction(1, 1 << 60)
+
+
+def _relative(ws):
+    """The weights divided by their largest, those below :data:`COARSE` of it set to 0
+    (the weighted means are normalised, so only the dropped weights change them; any
+    weights are valid)."""
+    mx = max(ws, default=Fraction(0))
+    if not mx > 0:
+        return ws
+    return [w / mx if w >= mx * COARSE else Fraction(0) for w in ws]
+
+
+def _coarse(x, lo, hi):
+    """``x`` rounded to a multiple of a power of two near :data:`COARSE` times ``hi - lo``,
+    then clipped into ``[lo, hi]`` (any cut in the box is valid)."""
+    span = hi - lo
+    if not span > 0:
+        return lo
+    e = span.numerator.bit_length() - span.denominator.bit_length() - 60
+    q = Fraction(2) ** e
+    return min(max(Fraction(round(x / q)) * q, lo), hi)
+
+
 def sharp_holds(xyz, cbar, h: Fraction, T: Fraction, t_lo: Fraction, t_hi: Fraction, cut,
                 pairs, V: Fraction, cache=None) -> bool:
     """Does ``Phi >= 0`` hold at every vertex of every sub-box (module docstring)?  Then
@@ -140,9 +170,10 @@ def sharp_holds(xyz, cbar, h: Fraction, T: Fraction, t_lo: Fraction, t_hi: Fract
             cache[key] = (P, w, ell, ups, ms)
     lo = (-h, -h, -T, -T, t_lo)
     hi = (h, h, T, T, t_hi)
-    c = [min(max(x, a), b) for x, a, b in zip(cut, lo, hi)]
+    c = [_coarse(x, a, b) for x, a, b in zip(cut, lo, hi)]
     zeta = {}
-    for b, (yw, zw) in enumerate(pairs):
+    for b, pair in enumerate(pairs):
+        yw, zw = (_relative(ws) for ws in pair)
         I = [i for i, wt in enumerate(yw) if wt > 0]
         J = [j for j, wt in enumerate(zw) if wt > 0]
         if not I or not J or any(ups[j] is None for j in J):
