@@ -312,22 +312,46 @@ def mzc_lower_bound(ps: PointSet, sub, C, target):
     by the Lipschitz bound from the claimed centre; those still below ``target`` (they
     would block the proof) are recomputed exactly.  Also returns, in ``info["best"]``, the
     exact centre of the candidate with the smallest upper bound (a possible witness).
+
+    The Lipschitz bound and the far-centre bound (:func:`far_width_lower`) only raise a
+    candidate's bound, each taken as the largest of valid bounds, so they serve only a
+    candidate below ``target``: when every candidate's interval bound (or ``0``) is at
+    least ``target`` they are not computed.  Then every candidate's bound is at most what
+    it is with them (a valid bound, the least of fewer valid bounds; the returned lower
+    bound is at most the one with them) and at least ``target`` either way, so the same
+    candidates (none) are recomputed and ``lower >= target`` holds exactly when it holds
+    with them; otherwise the bounds are the ones with them, computed the same way.
+
+    Examples
+    --------
+    Eight points alternately at radii 1 and 1.01 about the origin (an MZC of width 0.01
+    whose centre is a candidate):
+
+    >>> t = np.arange(8) * np.pi / 4
+    >>> r = 1 + 0.01 * (np.arange(8) % 2)
+    >>> ps = PointSet(np.column_stack([r * np.cos(t), r * np.sin(t)]))
+    >>> lower, info = mzc_lower_bound(ps, list(range(8)), (Fraction(0), Fraction(0)), 0.0099)
+    >>> 0.0099 <= lower <= 0.01
+    True
     """
     origin = (float(ps.values[sub[0], 0]), float(ps.values[sub[0], 1]))
     X, Y = subset_intervals(ps, sub, origin)
     tri, p2 = mzc_candidate_ids(len(sub))
     CX, CY = candidate_centres(X, Y, tri, p2)
     lo, hi = width_bounds(CX, CY, X, Y)
-    lip = _lipschitz_lower(ps, sub, C, origin, CX, CY)
-    if lip is not None:
-        lo = np.maximum(lo, lip)
     s_lo, s_hi, _ = strip_width_bounds(X, Y)
-    # a width is never negative; a centre far from the subset is nearly a strip
+    # a width is never negative
     lo = np.maximum(lo, 0.0)
-    reach = float(np.nextafter(np.sqrt(np.maximum(X.lo ** 2, X.hi ** 2).max()
-                                       + np.maximum(Y.lo ** 2, Y.hi ** 2).max()), np.inf)
-                  * (1 + 4 * U))
-    lo = np.maximum(lo, far_width_lower(s_lo, reach, candidate_distance_lower(X, Y, tri, p2)))
+    if not np.all(lo >= target):
+        lip = _lipschitz_lower(ps, sub, C, origin, CX, CY)
+        if lip is not None:
+            lo = np.maximum(lo, lip)
+        # a centre far from the subset is nearly a strip
+        reach = float(np.nextafter(np.sqrt(np.maximum(X.lo ** 2, X.hi ** 2).max()
+                                           + np.maximum(Y.lo ** 2, Y.hi ** 2).max()), np.inf)
+                      * (1 + 4 * U))
+        lo = np.maximum(lo, far_width_lower(s_lo, reach,
+                                            candidate_distance_lower(X, Y, tri, p2)))
     redo = np.flatnonzero(~(lo >= target))
     info = {"candidates": int(lo.size), "candidates_exact": int(redo.size)}
     if redo.size > _MAX_EXACT_CANDIDATES:
