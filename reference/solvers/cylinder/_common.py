@@ -369,7 +369,8 @@ def _estimate(v, sub, u, o, sin_d, method, value=None):
         return value - (2 * eps if method == "MZ" else eps)
     Q = np.column_stack([x, y])
     if method == "MZ":
-        Q = np.unique(Q, axis=0)
+        if len(set(map(tuple, Q.tolist()))) < len(Q):  # duplicates (rare: unique costs)
+            Q = np.unique(Q, axis=0)
         if len(Q) < 4:
             return -math.inf
         ranked, strip = _zone_2d(Q)

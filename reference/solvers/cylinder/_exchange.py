@@ -157,8 +157,7 @@ def _exchange_subset(v, pool, u, method, start, cap: int | None = None, rounds: 
                 break
             S.append(i)
             continue
-        Qs = np.unique(Q[S], axis=0)
-        if len(Qs) < 4:
+        if len(set(map(tuple, Q[S].tolist()))) < 4:  # distinct points (np.unique costs more)
             break
         ranked, strip = _zone_2d(Q[S])
         if not ranked or strip[0] <= ranked[0][0]:
