@@ -466,8 +466,10 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
             return -math.inf, [f, k, i, j, X, Y, list(glob)]
         if _disc_holds(u, sin_d, uf_star):
             # no first-order bound of this cell can reach the target (_disc_holds): only
-            # an LP or sharp part can close it, else it is split
-            return _near_claim(f, k, i, j, X, Y, u, sin_d, -math.inf,
+            # an LP or sharp part can close it, else it is split; its estimate is that of
+            # a first-order bound whose 2-D value is the claim's
+            loss = (2 if method == "MZ" else 1) * rho_pool * (sin_d + sin_d * sin_d)
+            return _near_claim(f, k, i, j, X, Y, u, sin_d, upper - loss,
                                [f, k, i, j, X, Y, _cell_subset(v, pool, glob, u, method,
                                                                k_sub)])
         # the exchange's small subset first (the verifier's cost grows as its size^4)
