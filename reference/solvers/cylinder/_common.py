@@ -139,11 +139,17 @@ _BLOCK = 1 << 15
 
 
 def slp(v, o, a, method: str, iters: int = 60, active: int = 400, tol: float = 1e-17,
-        trust0: float = 0.05):
+        trust0: float = 0.05, stall: float = 0.0):
     """Sequential LP on the linearised zone: minimise ``max d - min d`` (MZ) or ``max d``
     (MC) over the axis, with a trust region (``trust0`` times the extent at first); an
-    active set of the extreme points.  Stops after ``iters`` LPs or when the trust region
-    is below ``tol`` times the extent."""
+    active set of the extreme points.  A rejected step shrinks the region to a quarter, or
+    to half the step when that is smaller (the step's largest coordinate relative to the
+    region, at least 1/64 of it): a step well inside the region shows where the model
+    fails, and the quarters in between would be rejected alike.  Stops after
+    ``iters`` LPs, when the trust region is below ``tol`` times the extent, or when the LP's
+    step lies inside half the region and its model value is not below the current value
+    by more than ``stall`` times it (the linear model has no descent there: a stationary
+    point of the sampled zone; floats, a start for the polish, never a claim)."""
     from scipy.optimize import linprog
     d, z = distances(v, o, a)
     val = float(d.max() - (d.min() if method == "MZ" else 0.0))
@@ -156,6 +162,7 @@ def slp(v, o, a, method: str, iters: int = 60, active: int = 400, tol: float = 1
         o = o + float(z.mean()) * a
         z = z - z.mean()
         d = np.hypot(x, y)
+        zs = max(float(np.abs(z).max()), 1e-300)
         k = min(active, d.size)
         idx = np.argpartition(-d, k - 1)[:k] if k < d.size else np.arange(d.size)
         if method == "MZ":
@@ -163,7 +170,6 @@ def slp(v, o, a, method: str, iters: int = 60, active: int = 400, tol: float = 1
             idx = np.union1d(idx, low)
         dd = np.maximum(d[idx], 1e-300)
         G = -np.column_stack([x[idx], y[idx], x[idx] * z[idx], y[idx] * z[idx]]) / dd[:, None]
-        zs = max(float(np.abs(z).max()), 1e-300)
         m = idx.size
         if method == "MZ":
             A = np.block([[G, -np.ones((m, 1)), np.zeros((m, 1))],
@@ -186,11 +192,19 @@ def slp(v, o, a, method: str, iters: int = 60, active: int = 400, tol: float = 1
         a2 = a2 / np.linalg.norm(a2)
         d2, _ = distances(v, o2, a2)
         val2 = float(d2.max() - (d2.min() if method == "MZ" else 0.0))
+        # the step's size relative to the trust region (1: on its boundary)
+        frac = max(abs(s[0]) / trust, abs(s[1]) / trust, abs(s[2]) * zs / trust,
+                   abs(s[3]) * zs / trust)
+        model = s[4] - (s[5] if method == "MZ" else 0.0)
+        descent = val - model   # the model's decrease from the current axis
         if val2 < val:
             o, a, val = o2, a2, val2
             trust = min(trust * 2, 0.05 * ext)
         else:
-            trust /= 4
+            # a rejected step well inside the region: the region shrinks below the step
+            trust = min(trust, 2 * max(frac, 1 / 64) * trust) / 4
+        if frac < 0.5 and descent <= stall * val:
+            break  # the model has no descent within the region: stationary
         if trust < tol * ext:
             break
     a, _, _ = frame(a)
