@@ -183,7 +183,9 @@ def slp(v, o, a, method: str, iters: int = 60, active: int = 400, tol: float = 1
             cost = [0, 0, 0, 0, 1]
             extra = [(None, None)]
         bounds = [(-trust, trust)] * 2 + [(-trust / zs, trust / zs)] * 2 + extra
-        res = linprog(cost, A_ub=A, b_ub=b, bounds=bounds, method="highs")
+        # no presolve: nothing to remove from a dense 6-column LP, and a third of its time
+        res = linprog(cost, A_ub=A, b_ub=b, bounds=bounds, method="highs",
+                      options={"presolve": False})
         if res.status != 0:
             break
         s = res.x
