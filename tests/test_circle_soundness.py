@@ -634,8 +634,11 @@ def test_j_claim_loosened_with_genuine_witness(name, kind, field, factor):
     P = J_SETS[name]
     try:
         d = SOLVERS[kind](P).certificate.to_dict()
-    except InvalidInputError:
-        pytest.skip("refused on these data")
+    except InvalidInputError as exc:
+        # the one refusal expected: four points on a short arc cover less than half a turn,
+        # so no maximum inscribed circle is meaningful (nothing to loosen)
+        assert (name, kind) == ("arc4", "circle.MIC"), (name, kind, str(exc))
+        return
     d["claim"][field] = d["claim"][field] * factor
     assert_never_certified(d, P)
 
