@@ -120,7 +120,26 @@ def start_axis(v):
 
 def distances(v, o, a):
     """Float distances of the points from the axis through ``o`` along unit ``a``, and their
-    axial coordinates (large inputs in blocks that stay in cache: no ``N x 3`` temporary)."""
+    axial coordinates (large inputs in blocks that stay in cache: no ``N x 3`` temporary).
+
+    A large input's distances are ``sqrt(x^2 + y^2)`` (a relative error of at most about
+    ``2 u``, against ``numpy.hypot``'s ``u``, at a ninth of its cost) in every block whose
+    largest ``x^2 + y^2`` is finite and above ``1e-280`` (no overflow, and any underflow is
+    absolute, below ``1e-290`` of the block's largest); the other blocks use ``hypot``.
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(0)
+    >>> v = rng.normal(size=(_BLOCK + 5, 3))
+    >>> for s in (1.0, 1e150, 1e-160, 1e200):   # sqrt, sqrt, hypot (underflow), hypot
+    ...     d, z = distances(v * s, np.zeros(3), np.array([0.0, 0.0, 1.0]))
+    ...     h = np.hypot(v[:, 0] * s, v[:, 1] * s)
+    ...     print(bool(np.all(np.abs(d - h) <= 3e-16 * h) and np.all(z == v[:, 2] * s)))
+    True
+    True
+    True
+    True
+    """
     a, e1, e2 = frame(a)
     n = len(v)
     if n <= _BLOCK:
@@ -130,7 +149,14 @@ def distances(v, o, a):
     d, z = np.empty(n), np.empty(n)
     for s in range(0, n, _BLOCK):
         W = (v[s:s + _BLOCK] - o) @ B
-        np.hypot(W[:, 0], W[:, 1], out=d[s:s + _BLOCK])
+        q = d[s:s + _BLOCK]
+        with np.errstate(over="ignore", under="ignore"):   # decided just below
+            np.multiply(W[:, 0], W[:, 0], out=q)
+            q += W[:, 1] * W[:, 1]
+        if 1e-280 < float(q.max()) < math.inf:
+            np.sqrt(q, out=q)
+        else:
+            np.hypot(W[:, 0], W[:, 1], out=q)
         z[s:s + _BLOCK] = W[:, 2]
     return d, z
 
