@@ -276,9 +276,8 @@ def fit_axis(v, method: str, *, pool: int = FIT_POOL, rounds: int = 8):
     sample = v[::max(1, n // (8 * pool))]
     o, a = slp(sample, o, a, method, iters=40, active=150, tol=1e-6)
     d, z = distances(v, o, a)
-    idx = np.unique(np.concatenate([_extreme_order(-d, pool), _extreme_order(-z, 8),
-                                    _extreme_order(z, 8)]
-                                   + ([_extreme_order(d, pool)] if method == "MZ" else [])))
+    idx = np.unique(np.concatenate([_largest(d, pool), _largest(z, 8), _largest(-z, 8)]
+                                   + ([_largest(-d, pool)] if method == "MZ" else [])))
     for _ in range(rounds):
         sub = v[idx]
         # from the sample's axis (or the last round's): a small first trust region
@@ -375,6 +374,33 @@ def near_extremes(v, o, a, method: str, k: int = 4, d=None):
     if method == "MC":
         return top
     return top + [int(i) for i in _extreme_order(d, k) if d[i] <= lo + band]
+
+
+def _largest(key, k):
+    """Indices of the ``k`` largest values of ``key`` (in no order; ties broken anyhow):
+    the values at least a threshold taken from every 97th value (its ``2 k // 97 + 8``-th
+    largest: about ``2 k + 776`` values expected above it), partially sorted; a full
+    partial sort when fewer than ``k`` are.  When at least ``k`` are, the ``k`` largest are
+    among them, so the set is that of a partial sort of all ``n`` values (one comparison
+    pass instead of a selection over them).
+
+    Examples
+    --------
+    >>> key = np.random.default_rng(1).normal(size=100000)
+    >>> got = _largest(key, 50)
+    >>> bool(np.array_equal(np.sort(key[got]), np.sort(key)[-50:]))
+    True
+    """
+    n = key.size
+    if n <= 64 * k:
+        return np.argpartition(key, n - k)[n - k:] if k < n else np.arange(n)
+    step = 97
+    smp = key[::step]
+    r = min(smp.size, 2 * (k // step) + 8)
+    cand = np.flatnonzero(key >= np.partition(smp, smp.size - r)[smp.size - r])
+    if cand.size < k:
+        return np.argpartition(key, n - k)[n - k:]
+    return cand[np.argpartition(key[cand], cand.size - k)[cand.size - k:]]
 
 
 def _extreme_order(key, k):
