@@ -404,10 +404,10 @@ def _largest(key, k):
 
 
 def _extreme_order(key, k):
-    """Indices of the ``k`` least values of ``key``, in increasing order (one partial sort:
-    no full sort of the ``N`` values)."""
+    """Indices of the ``k`` least values of ``key``, in increasing order (:func:`_largest`
+    of ``-key``: no full sort, and no selection over the ``N`` values)."""
     k = min(k, key.size)
-    idx = np.argpartition(key, k - 1)[:k] if k < key.size else np.arange(key.size)
+    idx = _largest(-key, k) if k < key.size else np.arange(key.size)
     return idx[np.argsort(key[idx], kind="stable")]
 
 
