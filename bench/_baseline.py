@@ -63,5 +63,21 @@ def best_seconds(fn, repeat):
 
 
 def baseline_seconds(P, repeat: int = 15, centre=None, normal=None) -> float:
-    """Seconds of one baseline pass over ``P``: the best of ``repeat`` runs."""
-    return best_seconds(baseline_pass(P, centre, normal), repeat)[0]
+    """Seconds of one baseline pass over ``P``: the best of ``repeat`` runs.
+
+    With the CPU clock the pass is timed by the CPU time of the calling thread
+    (``time.thread_time``), not of the process: the pass is one numpy expression on one
+    thread, and the process's time also counts OpenBLAS worker threads that spin for a
+    while after a method's last BLAS call. On a quiet machine those threads got a core and
+    doubled the pass (9 ms of process CPU against 4.9 ms of wall time and 5.5 ms with
+    ``OPENBLAS_NUM_THREADS=1`` at 1e6 points), which made every CPU ratio look twice as
+    good as it was; under load they did not. A method's own time stays the process's CPU
+    time (its helper threads are its work), so a ratio can only err high."""
+    fn = baseline_pass(P, centre, normal)
+    if _clock[0] is CLOCKS["cpu"]:
+        saved, _clock[0] = _clock[0], time.thread_time
+        try:
+            return best_seconds(fn, repeat)[0]
+        finally:
+            _clock[0] = saved
+    return best_seconds(fn, repeat)[0]
