@@ -16,7 +16,6 @@ Run: python bench/bench_cylinder.py [--clock cpu|wall] [--cells N] [--gap] [n ..
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 import numpy as np

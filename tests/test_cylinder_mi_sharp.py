@@ -21,7 +21,6 @@ import pytest
 from hypothesis import example, given, settings, strategies as st
 
 import reference
-from reference import Verdict
 from reference.verifier.cylinder_mi import G_DIRS
 from reference.verifier.cylinder_mi_sharp import read_sharp, sharp_box_upper
 

@@ -207,7 +207,7 @@ def evaluation_html(report, w) -> None:
     w("<h2>ISO 12181-1 parameters</h2>")
     w('<table id="parameters"><tr><th>Reference</th><th>Profile</th><th>RONt</th>'
       "<th>RONp</th><th>RONv</th><th>RONq</th><th>What is proved</th></tr>")
-    w(f'<tr class="units"><th></th><th></th>' + f"<th>{unit}</th>" * 4 + "<th></th></tr>")
+    w('<tr class="units"><th></th><th></th>' + f"<th>{unit}</th>" * 4 + "<th></th></tr>")
     for name, prof, vals, status in rows:
         cls = "certified" if status.startswith("RONt certified") else "computed"
         w(f"<tr><td><b>{_e(name)}</b></td><td>{_e(prof)}</td>"
