@@ -101,22 +101,9 @@ def kasa(x, y):
     return sol[0] / 2, sol[1] / 2
 
 
-def start_axis(v):
-    """The principal axis of the centred data whose projection is most nearly a circle
-    (least relative Kasa residual): the axis of a long or a short cylinder alike."""
-    o = v.mean(axis=0)
-    c = v - o
-    _, vecs = np.linalg.eigh(c.T @ c)
-    best = None
-    for k in range(3):
-        a, e1, e2 = frame(vecs[:, k])
-        x, y = c @ e1, c @ e2
-        cx, cy = kasa(x, y)
-        r = np.hypot(x - cx, y - cy)
-        score = float(r.std() / max(r.mean(), 1e-300))
-        if best is None or score < best[0]:
-            best = (score, o + cx * e1 + cy * e2, a)
-    return best[1], best[2]
+def _zone_value(v, o, a, method: str) -> float:
+    d, _ = distances(v, o, a)
+    return float(d.max() - (d.min() if method == "MZ" else 0.0))
 
 
 def distances(v, o, a):
@@ -265,17 +252,32 @@ def fit_axis(v, method: str, *, pool: int = FIT_POOL, rounds: int = 8):
     >>> bool(abs(abs(a[2]) - 1) < 1e-12 and abs(d.max() - 1) < 1e-12)
     True
     """
+    from reference.solvers.cylinder._start import CLEAR_START, start_axes
     from reference.solvers.cylinder.lp_cells import polish_axis
     n = len(v)
-    o, a = start_axis(v[::max(1, n // 20000)])
+    starts = start_axes(v[::max(1, n // 20000)])
+    if starts[0][0] < CLEAR_START:
+        starts = starts[:1]
     if n <= 3 * pool:
-        o, a = slp(v, o, a, method)
-        o, a = polish_axis(v, o, a, method)
+        best = None
+        for _, o, a in starts:
+            o, a = slp(v, o, a, method)
+            o, a = polish_axis(v, o, a, method)
+            val = _zone_value(v, o, a, method)
+            if best is None or val < best[0]:
+                best = (val, o, a)
+        o, a = best[1], best[2]
         d, z = distances(v, o, a)
         return o, a, d, z
     # a first fit on an even sample, so that the pool about its axis holds the extremes
     sample = v[::max(1, n // (8 * pool))]
-    o, a = slp(sample, o, a, method, iters=40, active=150, tol=1e-6)
+    best = None
+    for _, o, a in starts:
+        o, a = slp(sample, o, a, method, iters=40, active=150, tol=1e-6)
+        val = _zone_value(sample, o, a, method)
+        if best is None or val < best[0]:
+            best = (val, o, a)
+    o, a = best[1], best[2]
     d, z = distances(v, o, a)
     idx = np.unique(np.concatenate([_largest(d, pool), _largest(z, 8), _largest(-z, 8)]
                                    + ([_largest(-d, pool)] if method == "MZ" else [])))

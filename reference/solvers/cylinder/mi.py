@@ -25,8 +25,8 @@ import numpy as np
 from reference._errors import InvalidInputError
 from reference.exact.numbers import float_up
 from reference.solvers.cylinder._common import (_cell_geometry, _chart, distances, exact_axis,
-                                                frame, kasa, prepare, root_bounds, START_LEVEL,
-                                                start_axis)
+                                                frame, kasa, prepare, root_bounds, START_LEVEL)
+from reference.solvers.cylinder._start import start_axis
 from reference.solvers.cylinder.mi_lp import _inside, _lp_part, _lp_weights, _region_max, _uframe
 from reference.solvers.gaussian.common import signed_unit
 from reference.solvers.results3d import CylinderResult
