@@ -70,6 +70,22 @@ class RadialSigns:
         return int(w[0]) if w.size else None
 
 
+def _sqdist_error(ps: PointSet, v, whole: bool, cx: float, cy: float, delta: float) -> float:
+    """A bound on the error of every float squared distance ``(x - cx)^2 + (y - cy)^2`` of
+    the points ``v`` (all of ``ps`` when ``whole``; then its cached bounding box), the
+    centre's own rounding ``delta`` and the data's representation error included
+    (:func:`reference.exact.numbers.sqdist_error_bound`)."""
+    if whole:
+        xmin, xmax, ymin, ymax = ps.bbox()
+    else:
+        xmin, xmax = float(v[:, 0].min()), float(v[:, 0].max())
+        ymin, ymax = float(v[:, 1].min()), float(v[:, 1].max())
+    # |fl(x) - cx| <= max(xmax - cx, cx - xmin) up to the rounding of that subtraction
+    ax = max(xmax - cx, cx - xmin, 0.0) * (1 + 4 * U)
+    ay = max(ymax - cy, cy - ymin, 0.0) * (1 + 4 * U)
+    return sqdist_error_bound(ax, ay, ps.representation_error() + delta) + TINY
+
+
 def radial_classify(ps: PointSet, center, radii, *, idx=None) -> RadialSigns:
     """Exact signs of ``|p_i - c|^2 - rho^2`` for every radius ``rho`` in ``radii``.
 
@@ -98,15 +114,7 @@ def radial_classify(ps: PointSet, center, radii, *, idx=None) -> RadialSigns:
     if m == 0:
         return RadialSigns(0, np.zeros(k_r, np.int8),
                            np.zeros(0, np.intp), np.zeros((k_r, 0), np.int8), 0)
-    if idx is None:
-        xmin, xmax, ymin, ymax = ps.bbox()
-    else:
-        xmin, xmax = float(v[:, 0].min()), float(v[:, 0].max())
-        ymin, ymax = float(v[:, 1].min()), float(v[:, 1].max())
-    # |fl(x) - cx| <= max(xmax - cx, cx - xmin) up to the rounding of that subtraction
-    ax = max(xmax - cx, cx - xmin, 0.0) * (1 + 4 * U)
-    ay = max(ymax - cy, cy - ymin, 0.0) * (1 + 4 * U)
-    e = sqdist_error_bound(ax, ay, ps.representation_error() + delta) + TINY
+    e = _sqdist_error(ps, v, idx is None, cx, cy, delta)
     r2 = np.array([float(r) * float(r) for r in radii])
     margin = e + 2 * U * r2
     hi = np.nextafter(r2 + margin, np.inf)
@@ -222,14 +230,7 @@ def exact_extremes(ps: PointSet, C, band: float = 0.0, *, idx=None,
     sel = None if idx is None else np.asarray(idx, dtype=np.intp)
     v = ps.values if sel is None else ps.values[sel]
     (cx, cy), delta = centre_floats(C)
-    if sel is None:
-        xmin, xmax, ymin, ymax = ps.bbox()
-    else:
-        xmin, xmax = float(v[:, 0].min()), float(v[:, 0].max())
-        ymin, ymax = float(v[:, 1].min()), float(v[:, 1].max())
-    ax = max(xmax - cx, cx - xmin, 0.0) * (1 + 4 * U)
-    ay = max(ymax - cy, cy - ymin, 0.0) * (1 + 4 * U)
-    e = sqdist_error_bound(ax, ay, ps.representation_error() + delta) + TINY
+    e = _sqdist_error(ps, v, sel is None, cx, cy, delta)
     # a point within band of the outer circle has d >= sqrt(max) - band >= s (every
     # rounding taken downward), so its float d2 is >= s^2 - e; likewise inside (the
     # thresholds s, thr_out, t, thr_in are in reference.exact.passes.extreme_candidates)
