@@ -114,6 +114,54 @@ def test_solver_kernels_agree_to_rounding(monkeypatch):
     assert sp.gn_sums(np.vstack([v, [[1.0, 2.0]]]), 1.0, 2.0) is None
 
 
+def _shell(n, seed, centre=(100.0, -50.0, 30.0), r=10.0):
+    rng = np.random.default_rng(seed)
+    d = rng.standard_normal((n, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    return np.asarray(centre) + (r + 1e-3 * d[:, 0] * d[:, 1] + rng.normal(0, 2e-4, n))[:, None] * d
+
+
+def test_sphere_normal_equations_kernel_against_numpy_blocks(monkeypatch):
+    from reference.solvers.gaussian import gn
+    from reference.solvers.gaussian.common import prepare
+    from reference.solvers.gaussian.sphere import SphereModel
+    lo = prepare(_shell(N, 5), min_points=4, element="sphere", extended=False)
+    state = (np.array([0.01, -0.02, 0.03]), 0.9)
+    ws = gn.Workspace(N, 4, np.float64)
+    fast = [gn.normal_equations(SphereModel, lo.yt, state, ws, jac) for jac in (True, False)]
+    assert fast[0][0].shape == (4, 4) and fast[1][0] is None
+    y = lo.yt.copy()
+    y[:, 7] = state[0]  # a point at the centre: the residual is not differentiable there
+    with pytest.raises(gn.OnAxis):
+        SphereModel.fused(y, state)
+    monkeypatch.setattr(SphereModel, "fused", None)
+    for got, jac in zip(fast, (True, False)):
+        want = gn.normal_equations(SphereModel, lo.yt, state, ws, jac)
+        if jac:
+            np.testing.assert_allclose(got[0], want[0], rtol=1e-12)
+            np.testing.assert_allclose(got[1], want[1], rtol=1e-9, atol=1e-12 * N)
+        assert got[2] == pytest.approx(want[2], rel=1e-12)
+        np.testing.assert_allclose(got[3], want[3], rtol=1e-15)
+
+
+def test_centred_scatter_kernel_and_large_ls_sphere_against_numpy(monkeypatch):
+    import reference
+    from reference.solvers.gaussian.common import prepare
+    P = _shell(N, 6)
+    fast = prepare(P, min_points=4, element="sphere", extended=False)
+    fit = reference.least_squares_sphere(P)
+    _numpy_path(monkeypatch)
+    slow = prepare(P, min_points=4, element="sphere", extended=False)
+    ref = reference.least_squares_sphere(P)
+    np.testing.assert_allclose(fast.centroid, slow.centroid, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(fast.yt, slow.yt, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(fast.spread, slow.spread, rtol=1e-12)
+    np.testing.assert_allclose(np.abs(fast.axes.T @ slow.axes), np.eye(3), atol=1e-9)
+    np.testing.assert_allclose(fit.center, ref.center, rtol=0, atol=1e-12)
+    assert fit.radius == pytest.approx(ref.radius, abs=1e-12)
+    assert fit.form == pytest.approx(ref.form, abs=1e-12)
+
+
 def test_large_circle_references_certify_and_agree_with_numpy(monkeypatch):
     import reference
     v = _ring(N, 4)

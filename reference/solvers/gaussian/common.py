@@ -28,6 +28,7 @@ import numpy as np
 from reference._errors import InvalidInputError
 from reference.exact.points import PointSet, validate_points
 from reference.solvers.flat import total_least_squares
+from reference.solvers.passes import _kernels
 
 #: relative thickness (smallest / largest principal spread) below which float64 cannot
 #: tell the data from degenerate; exactly degenerate data are named as such
@@ -124,16 +125,22 @@ def _centre_float(ps: PointSet):
 
     x = ps.values
     n = ps.n
-    yt = np.empty((3, n))
-    for j in range(3):
-        np.subtract(x[:, j], x[0, j], out=yt[j])
-    m1 = yt.sum(axis=1) / n
-    c = x[0] + m1
-    yt -= m1[:, None]
+    k = _kernels(n) if x.flags.c_contiguous and x.dtype == np.float64 else None
     S = np.empty((3, 3))
-    for i in range(3):
-        for j in range(i, 3):
-            S[i, j] = S[j, i] = dot(yt[i], yt[j])
+    if k is not None:  # the same differences in two compiled passes (sums in blocks)
+        yt, m1, s6 = k.centred_scatter(x)
+        for t, (i, j) in enumerate(((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))):
+            S[i, j] = S[j, i] = s6[t]
+    else:
+        yt = np.empty((3, n))
+        for j in range(3):
+            np.subtract(x[:, j], x[0, j], out=yt[j])
+        m1 = yt.sum(axis=1) / n
+        yt -= m1[:, None]
+        for i in range(3):
+            for j in range(i, 3):
+                S[i, j] = S[j, i] = dot(yt[i], yt[j])
+    c = x[0] + m1
     tr = float(np.trace(S))
     if not (math.isfinite(tr) and 2.0 ** -900 < tr < 2.0 ** 900):
         return None

@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from reference._errors import InvalidInputError
 from reference.solvers.gaussian.common import Local, prepare
 from reference.solvers.gaussian.gn import OnAxis, fit, subsample
+from reference.solvers.passes import _kernels
 from reference.solvers.results3d import SphereResult
+
+
+_PAIRS = [(i, j) for i in range(4) for j in range(i, 4)]
 
 
 class SphereModel:
@@ -38,6 +44,27 @@ class SphereModel:
             np.divide(W, d, out=J[:3])
         np.subtract(d, Y.dtype.type(R), out=ws.e[:m])
         return (d.max(), -lo)
+
+    @staticmethod
+    def fused(yt, state, jac=True):
+        """:func:`~reference.solvers.gaussian.gn.normal_equations` in one compiled pass
+        (:func:`reference.solvers._kernels.sphere_normal_eq`, sums in blocks), or ``None``
+        for data too small for the compiled kernels or without numba."""
+        k = _kernels(yt.shape[1]) if yt.dtype == np.float64 else None
+        if k is None:
+            return None
+        c, R = state
+        acc, d2max, d2min = k.sphere_normal_eq(yt, float(c[0]), float(c[1]), float(c[2]),
+                                               float(R), jac)
+        if not d2min > 0:
+            raise OnAxis()
+        ext = np.array([math.sqrt(d2max), -math.sqrt(d2min)])
+        if not jac:
+            return None, None, float(acc[14]), ext
+        A = np.empty((4, 4))
+        for t, (i, j) in enumerate(_PAIRS):
+            A[i, j] = A[j, i] = acc[t]
+        return A, acc[10:14].copy(), float(acc[14]), ext
 
     @staticmethod
     def size(d, ext):
