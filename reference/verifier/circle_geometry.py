@@ -121,7 +121,8 @@ def _signed(iv: Interval, f):
     """``iv`` where ``f`` is ``+1``, ``-iv`` (exact) where it is ``-1``."""
     if np.all(f > 0):
         return iv
-    pos = f > 0
+    # one sign a row: over the trailing axes of a batch of subsets too
+    pos = (f > 0).reshape(f.shape + (1,) * (iv.lo.ndim - 1))
     return Interval(np.where(pos, iv.lo, -iv.hi), np.where(pos, iv.hi, -iv.lo))
 
 
@@ -221,11 +222,13 @@ def width_bounds(CX: Interval, CY: Interval, X: Interval, Y: Interval, chunk: in
     """Bounds on ``W_S(c) = max_j |c - s_j| - min_j |c - s_j|`` at interval centres.
 
     Returns ``(lo, hi)`` arrays; ``lo`` is a rigorous lower bound (``-inf`` where the centre
-    interval is unbounded), ``hi`` an upper bound.
+    interval is unbounded), ``hi`` an upper bound.  Trailing axes are a batch of subsets
+    (``CX`` of shape ``(k, m)``, ``X`` of ``(s, m)``: ``m`` subsets of ``s`` points each):
+    every element is the same operations on its own subset's intervals.
     """
     m = CX.lo.shape[0]
-    lo = np.empty(m)
-    hi = np.empty(m)
+    lo = np.empty(CX.lo.shape)
+    hi = np.empty(CX.lo.shape)
     for a in range(0, m, chunk):
         sl = slice(a, a + chunk)
         d2 = _dist2_intervals(CX[sl], CY[sl], X, Y)
@@ -268,6 +271,18 @@ def strip_width_bounds(X: Interval, Y: Interval):
     s = X.lo.shape[0]
     if s < 3:
         return 0.0, 0.0, None
+    w_lo, w_hi, pairs = strip_pair_bounds(X, Y)
+    k = int(np.argmin(w_hi))
+    return float(np.min(w_lo)), float(w_hi[k]), tuple(int(t) for t in pairs[k])
+
+
+def strip_pair_bounds(X: Interval, Y: Interval):
+    """Per pair ``(i, j)``, ``i < j``, of ``s >= 3`` points: bounds ``(w_lo, w_hi)`` on the
+    width of the thinnest strip with a side parallel to ``s_j - s_i`` holding every point
+    (``inf`` for a coincident pair), and the pairs (:func:`strip_width_bounds` takes the
+    least).  Trailing axes of ``X, Y`` are a batch of subsets, as in :func:`width_bounds`:
+    the arrays are then ``(pairs, m)``."""
+    s = X.lo.shape[0]
     pairs = np.array(list(combinations(range(s), 2)), dtype=np.intp)
     ex, ey = X[pairs[:, 1]] - X[pairs[:, 0]], Y[pairs[:, 1]] - Y[pairs[:, 0]]
     px = Interval(X.lo[None, :], X.hi[None, :]) - Interval(X.lo[pairs[:, 0], None], X.hi[pairs[:, 0], None])
@@ -284,8 +299,48 @@ def strip_width_bounds(X: Interval, Y: Interval):
     coincident = ln.hi <= 0
     w_lo[coincident] = np.inf
     w_hi[coincident] = np.inf
-    k = int(np.argmin(w_hi))
-    return float(np.min(w_lo)), float(w_hi[k]), tuple(int(t) for t in pairs[k])
+    return w_lo, w_hi, pairs
+
+
+def mzc_interval_lower_many(X: Interval, Y: Interval, chunk: int = 1 << 17):
+    """For ``m`` subsets of ``s >= 4`` points each (intervals ``X, Y`` of shape ``(s, m)``,
+    each subset relative to an origin of its own): ``(cand, strip)``, arrays of ``m``
+    rigorous lower bounds, ``cand`` on ``W_S`` at every candidate centre of the subset
+    (every circumcentre and 2-2 bisector crossing, the least interval bound over them, and
+    at least 0: a width is never negative) and ``strip`` on its thinnest strip.
+
+    The interval stage of :func:`reference.verifier.circle.mzc_lower_bound` on many subsets
+    at once: the same formulas (:func:`candidate_centres`, :func:`width_bounds`,
+    :func:`strip_pair_bounds`) applied elementwise, each element computed from its own
+    subset's intervals only, so each subset's bounds are what that function's interval stage
+    gives it (up to the outward rounding, which widens small arrays by one
+    ``numpy.nextafter`` step and large ones by ``max(|y| 2^-52, 2^-1074)``: both enclose,
+    :mod:`reference.exact.interval`).  Where every candidate's bound is at least that
+    function's target, its lower bound is ``min(cand, strip)`` and nothing is recomputed
+    exactly; ``chunk``: about the most elements of one temporary array.
+
+    Examples
+    --------
+    Two subsets of eight points alternately at radii 1 and 1.01 (MZC width 0.01) and 1 and
+    1.02 (width 0.02) about the origin, at uneven angles, relative to the first point of the
+    first:
+
+    >>> k = np.arange(8)
+    >>> t = k * np.pi / 4 + 0.1 * np.sin(3 * k)
+    >>> pts = [np.column_stack([(1 + w * (k % 2)) * np.cos(t), (1 + w * (k % 2)) * np.sin(t)])
+    ...        for w in (0.01, 0.02)]
+    >>> X = Interval(np.column_stack([p[:, 0] for p in pts])) - Interval(pts[0][0, 0])
+    >>> Y = Interval(np.column_stack([p[:, 1] for p in pts])) - Interval(pts[0][0, 1])
+    >>> cand, strip = mzc_interval_lower_many(X, Y)
+    >>> [bool(w - 1e-9 < c <= w) for c, w in zip(cand, (0.01, 0.02))], bool(min(strip) > 1)
+    ([True, True], True)
+    """
+    s, m = X.lo.shape
+    tri, p2 = mzc_candidate_ids(s)
+    CX, CY = candidate_centres(X, Y, tri, p2)
+    lo, _ = width_bounds(CX, CY, X, Y, chunk=max(1, chunk // (s * m)))
+    w_lo, _, _ = strip_pair_bounds(X, Y)
+    return np.maximum(lo.min(axis=0), 0.0), w_lo.min(axis=0)
 
 
 def exact_candidate_centre(pts, ids):

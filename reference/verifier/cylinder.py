@@ -68,8 +68,9 @@ from reference.exact.numbers import float_down, float_up, MAX_COORDINATE, TINY, 
 from reference.exact.points import PointSet
 from reference.verifier.certificate import (Certificate, register_verifier, Verdict,
                                             Verification)
+from reference.verifier.circle_geometry import mzc_interval_lower_many
 from reference.verifier.cylinder_cells import (_float_up, _up, _up_square, cell_coordinates,
-                                               covers_faces, project_cell)
+                                               covers_faces, project_cell, project_cell_floats)
 # re-exported: tests/test_cone_lp.py imports it from here
 from reference.verifier.cylinder_lp import lp_cell_lower, read_lp
 from reference.verifier.circle import (closing_target, distinct_indices, gap_closed,
@@ -183,6 +184,65 @@ def mz_cell_lower(ps: PointSet, cell, o, target: float):
     if lower is None or not math.isfinite(lower):
         return -math.inf, int(info.get("candidates_exact", 0))
     return float_down(Fraction(lower) - lose), int(info.get("candidates_exact", 0))
+
+
+def mz_cells_lower_fast(ps: PointSet, cells, o, target: float) -> dict:
+    """:func:`mz_cell_lower` of many first-order cells at once, for the cells it can settle
+    without exact candidates: ``{position in cells: lower}``; the others are left out (the
+    caller runs :func:`mz_cell_lower` on them).
+
+    Per cell the same bound: the projection's correctly rounded floats and displacement
+    bound ``eps`` (:func:`project_cell_floats`: integers, no rationals, the rounding bound
+    ``rnd`` from ulps), then the interval stage of
+    :func:`reference.verifier.circle.mzc_lower_bound` on every cell with ``s`` distinct
+    points at once (:func:`reference.verifier.circle_geometry.mzc_interval_lower_many`:
+    elementwise, each cell from its own intervals).  A cell is settled when every
+    candidate's bound is at least ``target + 2 (eps + rnd)`` rounded up (``mz_cell_lower``'s
+    threshold): then that function computes no candidate exactly and returns ``min(cand,
+    strip) - 2 (eps + rnd)`` rounded down, as here.  Cells with duplicate projected points,
+    fewer than 4, a non-finite float or a bound below the threshold are left out.
+
+    Examples
+    --------
+    Twelve points at radii 1 and 1.01 about ``e_z``, two cells about ``e_z`` (the second's
+    subset repeats a point: left out):
+
+    >>> t = np.random.default_rng(0).uniform(0, 2 * np.pi, 12)
+    >>> r = 1 + 0.01 * (np.arange(12) % 2)
+    >>> ps = PointSet(np.array([[q * np.cos(a), q * np.sin(a), a % 2] for q, a in zip(r, t)]))
+    >>> cells = [(2, 20, 2 ** 19, 2 ** 19, Fraction(0), Fraction(0), list(range(12))),
+    ...          (2, 20, 2 ** 19, 2 ** 19, Fraction(0), Fraction(0), [0, 1, 2, 3, 3])]
+    >>> got = mz_cells_lower_fast(ps, cells, [Fraction(0)] * 3, 0.009)
+    >>> slow = mz_cell_lower(ps, cells[0], [Fraction(0)] * 3, 0.009)[0]
+    >>> sorted(got), 0.009 < got[0] <= 0.01, abs(got[0] - slow) < 1e-15
+    ([0], True, True)
+    """
+    groups = {}
+    for pos, c in enumerate(cells):
+        if len(c) > 7 and c[7] is not None:
+            continue  # an LP cell: not a first-order bound
+        pr = project_cell_floats(ps, c, o)
+        if pr is None:
+            continue
+        xy, eps, rnd = pr
+        if not (np.all(np.isfinite(xy)) and math.isfinite(eps)):
+            continue
+        if xy.shape[0] < 4 or len(set(map(tuple, xy.tolist()))) < xy.shape[0]:
+            continue  # mz_cell_lower removes duplicates; a cell of <= 3 points is worth 0
+        lose = 2 * (Fraction(eps) + Fraction(rnd))
+        need = float_up(Fraction(target) + lose) if math.isfinite(target) else target
+        groups.setdefault(xy.shape[0], []).append((pos, xy, lose, need))
+    out = {}
+    for rows in groups.values():
+        A = np.stack([r[1] for r in rows], axis=-1)          # (s, 2, m)
+        X = Interval(A[:, 0]) - Interval(A[:1, 0])          # each cell about its point 0
+        Y = Interval(A[:, 1]) - Interval(A[:1, 1])
+        cand, strip = mzc_interval_lower_many(X, Y)
+        for (pos, _, lose, need), c_lo, s_lo in zip(rows, cand, strip):
+            lower = min(float(c_lo), float(s_lo))
+            if c_lo >= need and math.isfinite(lower):
+                out[pos] = float_down(Fraction(lower) - lose)
+    return out
 
 
 def mc_cell_lower(ps: PointSet, cell, o) -> tuple[float, int]:
@@ -362,13 +422,17 @@ def _bracket(kind, ps, C, cells, lower_of, upper, value_name, details):
     lower = math.inf
     weakest = None
     exact = 0
-    for c in cells:
-        if c[7] is not None:
+    # MZ first-order cells settled without exact candidates, all at once (the same bounds)
+    fast = mz_cells_lower_fast(ps, cells, C, target) if kind == "MZ" else {}
+    for pos, c in enumerate(cells):
+        if pos in fast:
+            lb = fast[pos]
+        elif c[7] is not None:
             lb, used = lp_lower(ps, c, C, target, kind == "MC"), 0
         else:
             # past the exact budget the cells keep their interval bounds (rigorous, weaker)
             lb, used = lower_of(c, target if exact < MAX_EXACT_CANDIDATES_TOTAL else -math.inf)
-        exact += used
+            exact += used
         if lb < lower:
             lower, weakest = lb, c[:4]
     lower = max(lower, 0.0)

@@ -21,6 +21,8 @@ from __future__ import annotations
 from fractions import Fraction
 import math
 
+import numpy as np
+
 from reference._errors import CertificateFormatError
 from reference.exact.numbers import sqrt_bounds
 from reference.exact.points import PointSet
@@ -164,6 +166,16 @@ def cell_coordinates(ps: PointSet, cell, o):
     >>> pts[0][2], abs(pts[1][0]) + abs(pts[1][1]), 0 < s < 1
     (Fraction(2, 1), Fraction(1, 1), True)
     """
+    got = _numerators(ps, cell, o)
+    if got is None:
+        return None
+    rows, sin_hi, omc_hi = got
+    return [tuple(Fraction(t, Dq) for t in r) for r, Dq in rows], sin_hi, omc_hi
+
+
+def _numerators(ps: PointSet, cell, o):
+    """:func:`cell_coordinates` over integers: ``([((n1, n2, n3), Dq)], sin_hi, omc_hi)``,
+    each point's coordinates ``n_k / Dq`` (not reduced), or ``None``."""
     f, k, i, j, X, Y, sub = cell[:7]
     X, Y = Fraction(X), Fraction(Y)
     u = stereo_direction(X, Y)
@@ -172,16 +184,15 @@ def cell_coordinates(ps: PointSet, cell, o):
         return None
     U, E1, E2, q = integer_frame(X, Y)
     o = [Fraction(t) for t in o]
-    out = []
+    rows = []
     for idx in sub:
         P = ps.exact(idx)
         D = math.lcm(*(t.denominator for t in P), *(t.denominator for t in o))
         R = [P[m].numerator * (D // P[m].denominator) - o[m].numerator * (D // o[m].denominator)
              for m in range(3)]
-        Dq = D * q
-        out.append(tuple(Fraction(R[0] * e[0] + R[1] * e[1] + R[2] * e[2], Dq)
-                         for e in (E1, E2, U)))
-    return out, ang[0], ang[1]
+        rows.append((tuple(R[0] * e[0] + R[1] * e[1] + R[2] * e[2] for e in (E1, E2, U)),
+                     D * q))
+    return rows, ang[0], ang[1]
 
 
 def project_cell(ps: PointSet, cell, o):
@@ -199,14 +210,60 @@ def project_cell(ps: PointSet, cell, o):
     if got is None:
         return None
     pts, sin_hi, omc_hi = got
+    xy = [(x, y) for x, y, _ in pts]
+    return xy, Fraction(_displacement([tuple(float(t) for t in p) for p in pts], sin_hi,
+                                      omc_hi))
+
+
+def _displacement(fl, sin_hi, omc_hi) -> float:
+    """A float ``>= max_i (|z_i| sin_hi + |w_i| omc_hi)`` from the correctly rounded floats
+    ``fl`` of the exact ``(x, y, z)`` (``float`` of a rational rounds to nearest, so
+    ``nextafter(|float(x)|, inf) >= |x|``; then :func:`project_cell`'s directed floats)."""
     s_hi, m_hi = _float_up(sin_hi), _float_up(omc_hi)
-    xy, eps = [], 0.0
-    for x, y, z in pts:
-        xy.append((x, y))
-        w = _up(math.sqrt(_up(_up_square(_float_up(abs(x))) + _up_square(_float_up(abs(y))))))
-        e = _up(_up(_float_up(abs(z)) * s_hi) + (_up(w * m_hi) if omc_hi else 0.0))
+    eps = 0.0
+    for a, b, c in fl:
+        w = _up(math.sqrt(_up(_up_square(_up(abs(a))) + _up_square(_up(abs(b))))))
+        e = _up(_up(_up(abs(c)) * s_hi) + (_up(w * m_hi) if omc_hi else 0.0))
         eps = max(eps, e)
-    return xy, Fraction(eps)
+    return eps
+
+
+def project_cell_floats(ps: PointSet, cell, o):
+    """:func:`project_cell` without rationals: ``(xy, eps, rnd)`` with ``xy`` the correctly
+    rounded floats of the exact projected coordinates (an ``(s, 2)`` array), ``eps`` the
+    same displacement bound and ``rnd`` a float ``>=`` every point's rounding distance
+    ``|(x, y) - xy_i|``; ``None`` when the cell is too wide or a coordinate overflows.
+
+    Each coordinate is ``n / Dq`` with integers (:func:`cell_coordinates`' numerators), and
+    Python's ``int / int`` is correctly rounded: the floats ``float(Fraction(n, Dq))`` gives.
+    A correctly rounded ``a`` of ``x`` has ``|x - a| <= ulp(a) / 2`` (at a power of two the
+    floats below are twice as dense; at zero ``ulp(0)`` is the least subnormal), so a
+    point's rounding distance is at most ``(ulp(a) + ulp(b)) / 2 <= max(ulp(a), ulp(b))``,
+    a float, exact.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ps = PointSet(np.array([[0.0, 0.0, 2.0], [1.0, 0.0, 0.0], [0.3, 0.7, 1.0]]))
+    >>> cell = (2, 3, 4, 4, Fraction(1, 10), Fraction(0), [0, 1, 2])
+    >>> xy, eps, rnd = project_cell_floats(ps, cell, [Fraction(0)] * 3)
+    >>> ex, e2 = project_cell(ps, cell, [Fraction(0)] * 3)
+    >>> all(abs(Fraction(float(a)) - x) <= rnd for row, p in zip(xy, ex) for a, x in zip(row, p))
+    True
+    >>> bool(xy.tolist() == [[float(x), float(y)] for x, y in ex]), Fraction(eps) == e2
+    (True, True)
+    """
+    got = _numerators(ps, cell, o)
+    if got is None:
+        return None
+    rows, sin_hi, omc_hi = got
+    try:
+        fl = [tuple(t / Dq for t in r) for r, Dq in rows]
+    except OverflowError:
+        return None
+    rnd = max(max(math.ulp(a), math.ulp(b)) for a, b, _ in fl)
+    xy = np.array([(a, b) for a, b, _ in fl], dtype=np.float64).reshape(-1, 2)
+    return xy, _displacement(fl, sin_hi, omc_hi), rnd
 
 
 def _up(t: float) -> float:
