@@ -121,6 +121,58 @@ def _shell(n, seed, centre=(100.0, -50.0, 30.0), r=10.0):
     return np.asarray(centre) + (r + 1e-3 * d[:, 0] * d[:, 1] + rng.normal(0, 2e-4, n))[:, None] * d
 
 
+def _shell_cases():
+    shell = _shell(N, 7)
+    c = np.array([100.0, -50.0, 30.0])
+    by_radius = shell[np.argsort(((shell - c) ** 2).sum(axis=1))]
+    lattice = np.array([[i % 7, (i // 7) % 5, (i // 35) % 3] for i in range(N)], dtype=float)
+    return {"shell": shell, "sorted by radius": by_radius, "lattice ties": lattice,
+            "reversed": by_radius[::-1].copy(), "far from the origin": shell + 1e8}
+
+
+@pytest.mark.parametrize("name", sorted(_shell_cases()))
+def test_trusted_3d_kernels_are_bit_identical(name, monkeypatch):
+    from reference.solvers.sphere.mz import far_near
+    from reference.verifier.sphere_geometry import radial_pass3
+    v = _shell_cases()[name]
+    c = np.array([3.0, 2.0, 1.0]) if name == "lattice ties" else (
+        np.array([100.0 + 1e-3, -50.0 - 2e-3, 30.0]) + (1e8 if "far" in name else 0.0))
+
+    def select(hi, lo):  # non-decreasing in both, as radial_pass3 requires
+        return lo * (1 + 1e-7) + 1e-9, hi * (1 - 1e-7) - 1e-9
+
+    def run():
+        out = [radial_pass3(v, c), radial_pass3(v, c, select), far_near(v, c, 3),
+               far_near(v, c, 40), PointSet(v).column_ranges()]
+        hi, lo = out[1][0], out[1][2]
+        lo2, hi2 = select(hi, lo)
+        keep = (out[1][5] >= hi2) | (out[1][5] <= lo2)  # the callers' final filter
+        out[1] = out[1][:4] + (out[1][4][keep], out[1][5][keep])
+        return out
+
+    got = run()
+    assert got[1][4].size > 0
+    _numpy_path(monkeypatch)
+    want = run()
+    for a, b in zip(got[0] + got[1], want[0] + want[1]):
+        assert np.array_equal(a, b)
+    assert got[2] == want[2] and got[3] == want[3]
+    assert all(np.array_equal(a, b) for a, b in zip(got[4], want[4]))
+
+
+def test_far_near_kernel_matches_the_numpy_blocks(monkeypatch):
+    from reference.solvers.sphere.mz import far_near
+    n = 3 * passes.CHUNK + 5  # four blocks, the last of 5 rows: one extreme per block
+    v = _shell(n, 8)
+    v[passes.CHUNK + 11] = v[passes.CHUNK + 10]  # a tie inside a block: the first row wins
+    c = np.array([100.0, -50.0, 30.0])
+    got = far_near(v, c, 3), far_near(v, c, 4)
+    _numpy_path(monkeypatch)
+    assert got == (far_near(v, c, 3), far_near(v, c, 4))
+    d2 = ((v - c) ** 2).sum(axis=1)
+    assert got[0][0][0] == int(np.argmax(d2)) and got[0][1][0] == int(np.argmin(d2))
+
+
 def test_sphere_normal_equations_kernel_against_numpy_blocks(monkeypatch):
     from reference.solvers.gaussian import gn
     from reference.solvers.gaussian.common import prepare

@@ -65,6 +65,81 @@ def radial_outside(v, cx, cy, lo2, hi2):
     return idx[:k].copy(), d2s[:k].copy(), hi, lo
 
 
+@numba.njit(inline="always", **_FLAGS)
+def _d2_3(v, i, cx, cy, cz):
+    """``((x - cx)^2 + (y - cy)^2) + (z - cz)^2`` of row ``i``: the operations of
+    :func:`reference.verifier.sphere_geometry.sq_dist3`, in its order."""
+    dx = v[i, 0] - cx
+    dy = v[i, 1] - cy
+    dz = v[i, 2] - cz
+    return (dx * dx + dy * dy) + dz * dz
+
+
+@_jit
+def radial_extremes3(v, cx, cy, cz, chunk, per_block):
+    """``(d2max, imax, d2min, imin, block_max, block_min)`` of the 3-D squared distances
+    ``d2`` from ``(cx, cy, cz)`` (first index of ties); with ``per_block`` also the rows of
+    the largest and smallest ``d2`` in every block of ``chunk`` rows (first of ties),
+    else two empty arrays."""
+    n = v.shape[0]
+    nb = (n + chunk - 1) // chunk if per_block else 0
+    bmax = np.zeros(nb, np.intp)
+    bmin = np.zeros(nb, np.intp)
+    hi, lo = -np.inf, np.inf
+    ih, il = 0, 0
+    for blk in range((n + chunk - 1) // chunk):
+        a = blk * chunk
+        b = min(n, a + chunk)
+        bh, bl = -np.inf, np.inf
+        jh, jl = a, a
+        for i in range(a, b):
+            d2 = _d2_3(v, i, cx, cy, cz)
+            if d2 > bh:
+                bh, jh = d2, i
+            if d2 < bl:
+                bl, jl = d2, i
+        if per_block:
+            bmax[blk] = jh
+            bmin[blk] = jl
+        if bh > hi:
+            hi, ih = bh, jh
+        if bl < lo:
+            lo, il = bl, jl
+    return hi, ih, lo, il, bmax, bmin
+
+
+@_jit
+def radial_outside3(v, cx, cy, cz, lo2, hi2):
+    """Ascending rows with ``d2 <= lo2`` or ``d2 >= hi2`` (the 3-D ``d2`` of
+    :func:`radial_extremes3`) and their ``d2``."""
+    n = v.shape[0]
+    idx = np.empty(n, np.intp)   # pages never written are never touched
+    d2s = np.empty(n, np.float64)
+    k = 0
+    for i in range(n):
+        d2 = _d2_3(v, i, cx, cy, cz)
+        if d2 <= lo2 or d2 >= hi2:
+            idx[k] = i
+            d2s[k] = d2
+            k += 1
+    return idx[:k].copy(), d2s[:k].copy()
+
+
+@_jit
+def column_ranges(v):
+    """``(lo, hi)``: the per-column minima and maxima of the finite float array ``v``
+    (shape ``(n, d)``, ``n >= 1``), in one pass (comparisons only: exact)."""
+    n, d = v.shape
+    lo = v[0].copy()
+    hi = v[0].copy()
+    for i in range(1, n):
+        for j in range(d):
+            x = v[i, j]
+            lo[j] = min(lo[j], x)
+            hi[j] = max(hi[j], x)
+    return lo, hi
+
+
 _MAG = np.uint64(0x7FFFFFFFFFFFFFFF)
 _ONE = np.uint64(1)
 

@@ -74,6 +74,17 @@ def finite_range(v: np.ndarray):
     return True, amax, amin
 
 
+def column_ranges(v: np.ndarray):
+    """``(lo, hi)`` arrays of the per-column minima and maxima of a finite ``(n, d)`` float
+    array (``n >= 1``): the compiled kernel for large C-contiguous float64 arrays, else
+    numpy's column reductions (the same values: comparisons only)."""
+    k = kernels(v.shape[0])
+    if k is not None and v.flags.c_contiguous and v.dtype == np.float64 and v.ndim == 2:
+        return k.column_ranges(v)
+    return (np.array([v[:, j].min() for j in range(v.shape[1])]),
+            np.array([v[:, j].max() for j in range(v.shape[1])]))
+
+
 def radial_extremes(v, cx, cy, *, block_maxima=None):
     """Farthest and nearest point from (cx, cy): ``(d2max, imax, d2min, imin)`` in float.
 

@@ -28,7 +28,7 @@ import numpy as np
 
 from reference._errors import InvalidInputError
 from reference.exact.numbers import MAX_COORDINATE, MIN_COORDINATE, U
-from reference.exact.passes import finite_range
+from reference.exact.passes import column_ranges, finite_range
 
 
 @dataclass(frozen=True, eq=False)
@@ -167,9 +167,9 @@ class PointSet:
         got = self._frac_cache.get("extent")
         if got is None:
             v = self.values
+            lo, hi = self.column_ranges()
             got = self._frac_cache["extent"] = math.hypot(
-                xmax - xmin, ymax - ymin, *(float(v[:, j].max() - v[:, j].min())
-                                            for j in range(2, v.shape[1])))
+                xmax - xmin, ymax - ymin, *(float(hi[j] - lo[j]) for j in range(2, v.shape[1])))
         return got
 
     def bbox(self) -> tuple[float, float, float, float]:
@@ -186,9 +186,32 @@ class PointSet:
         """
         got = self._frac_cache.get("bbox")
         if got is None:
-            v = self.values
-            got = self._frac_cache["bbox"] = (float(v[:, 0].min()), float(v[:, 0].max()),
-                                              float(v[:, 1].min()), float(v[:, 1].max()))
+            lo, hi = self.column_ranges()
+            got = self._frac_cache["bbox"] = (float(lo[0]), float(hi[0]),
+                                              float(lo[1]), float(hi[1]))
+        return got
+
+    def column_ranges(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(lo, hi)``: the minimum and maximum of every column of the float values
+        (cached, read-only arrays); one compiled pass for large arrays
+        (:func:`reference.exact.passes.column_ranges`), comparisons only, so exact.
+
+        Returns
+        -------
+        tuple of two numpy.ndarray
+
+        Examples
+        --------
+        >>> lo, hi = PointSet([[0.0, 5.0, 1.0], [2.0, -1.0, 1.0]]).column_ranges()
+        >>> lo.tolist(), hi.tolist()
+        ([0.0, -1.0, 1.0], [2.0, 5.0, 1.0])
+        """
+        got = self._frac_cache.get("columns")
+        if got is None:
+            got = column_ranges(self.values)
+            for a in got:
+                a.setflags(write=False)
+            self._frac_cache["columns"] = got
         return got
 
     def set_bbox(self, box) -> None:

@@ -561,3 +561,52 @@ def centred_scatter(x):
         S[4] += q4
         S[5] += q5
     return yt, m, S
+
+
+@_jit
+def subset_mz_rank(Q, rows):
+    """The float ranking of :func:`reference.solvers.sphere.mz.subset_mz` in one loop:
+    ``(width, k, c)`` of the candidate row ``k`` of least width ``max_i |q_i - c| -
+    min_i |q_i - c|`` (``k = -1`` if every candidate is degenerate, ``|det| <= 1e-12
+    max|M|^3``); each row's three point pairs ``(i, j)`` give the linear system ``2 (q_j -
+    q_i) . c = |q_j|^2 - |q_i|^2`` solved by Cramer's rule."""
+    s = Q.shape[0]
+    best, kbest = np.inf, -1
+    cb = np.zeros(3)
+    M = np.empty((3, 3))
+    bv = np.empty(3)
+    for k in range(rows.shape[0]):
+        amax = 0.0
+        for t in range(3):
+            i, j = rows[k, 2 * t], rows[k, 2 * t + 1]
+            qi = qj = 0.0
+            for a in range(3):
+                M[t, a] = 2 * (Q[j, a] - Q[i, a])
+                amax = max(amax, abs(M[t, a]))
+                qi += Q[i, a] * Q[i, a]
+                qj += Q[j, a] * Q[j, a]
+            bv[t] = qj - qi
+        c0 = M[1, 1] * M[2, 2] - M[1, 2] * M[2, 1]
+        c1 = M[1, 2] * M[2, 0] - M[1, 0] * M[2, 2]
+        c2 = M[1, 0] * M[2, 1] - M[1, 1] * M[2, 0]
+        det = M[0, 0] * c0 + M[0, 1] * c1 + M[0, 2] * c2
+        if not abs(det) > 1e-12 * amax ** 3:
+            continue
+        d0 = M[2, 1] * M[0, 2] - M[2, 2] * M[0, 1]
+        d1 = M[2, 2] * M[0, 0] - M[2, 0] * M[0, 2]
+        d2 = M[2, 0] * M[0, 1] - M[2, 1] * M[0, 0]
+        e0 = M[0, 1] * M[1, 2] - M[0, 2] * M[1, 1]
+        e1 = M[0, 2] * M[1, 0] - M[0, 0] * M[1, 2]
+        e2 = M[0, 0] * M[1, 1] - M[0, 1] * M[1, 0]
+        x = (bv[0] * c0 + bv[1] * d0 + bv[2] * e0) / det
+        y = (bv[0] * c1 + bv[1] * d1 + bv[2] * e1) / det
+        z = (bv[0] * c2 + bv[1] * d2 + bv[2] * e2) / det
+        hi, lo = -np.inf, np.inf
+        for i in range(s):
+            d = np.sqrt((Q[i, 0] - x) ** 2 + (Q[i, 1] - y) ** 2 + (Q[i, 2] - z) ** 2)
+            hi = max(hi, d)
+            lo = min(lo, d)
+        if hi - lo < best:
+            best, kbest = hi - lo, k
+            cb[0], cb[1], cb[2] = x, y, z
+    return best, kbest, cb

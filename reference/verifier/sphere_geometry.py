@@ -64,37 +64,24 @@ from fractions import Fraction
 from functools import lru_cache
 from itertools import combinations
 import math
-import weakref
 
 import numpy as np
 
 from reference.exact.interval import Interval
-from reference.exact.passes import blocks, CHUNK
+from reference.exact.passes import blocks, CHUNK, kernels
 from reference.exact.numbers import (float_down, float_up, sqdist_error_bound, sqrt_bounds,
                                      TINY, U)
 from reference.exact.points import PointSet
 from reference.verifier.circle_radial import Extremes
 
 
-_BBOX3 = weakref.WeakKeyDictionary()
-
-
 def bbox3(ps: PointSet, idx=None):
     """``(lo, hi)``: the per-coordinate minima and maxima of the float values (of ``idx``);
-    for all points x and y from the cached :meth:`PointSet.bbox`, z by two column
-    reductions, cached per point set like the bounding box."""
+    for all points the cached :meth:`PointSet.column_ranges`."""
     if idx is not None:
         v = ps.values[np.asarray(idx, dtype=np.intp)]
         return v.min(axis=0), v.max(axis=0)
-    got = _BBOX3.get(ps)
-    if got is None:
-        xmin, xmax, ymin, ymax = ps.bbox()
-        z = ps.values[:, 2]
-        got = (np.array([xmin, ymin, float(z.min())]), np.array([xmax, ymax, float(z.max())]))
-        for a in got:
-            a.setflags(write=False)
-        _BBOX3[ps] = got
-    return got
+    return ps.column_ranges()
 
 
 def extent3(ps: PointSet) -> float:
@@ -142,8 +129,25 @@ def radial_pass3(v, c, select=None):
     holds every point selected by the final extremes' thresholds: the running maximum only
     grows toward the final one (``hi2`` with it) and the running minimum only falls
     (``lo2`` with it), so a caller filters the result with the final thresholds and gets
-    exactly the two-pass answer."""
+    exactly the two-pass answer.
+
+    For large arrays the compiled kernels (:mod:`reference.exact._kernels`, the same float
+    operations in the same order, so the same ``d2`` bit for bit) make that two-pass
+    answer directly: the extremes, then the points selected by the final thresholds; the
+    caller's filter leaves the same points either way."""
     n = v.shape[0]
+    k = kernels(n)
+    c = np.asarray(c, dtype=np.float64)
+    if (k is not None and v.dtype == np.float64 and v.ndim == 2 and v.shape[1] == 3
+            and np.all(np.isfinite(c))):
+        cx, cy, cz = (float(t) for t in c)
+        best_hi, i_hi, best_lo, i_lo, _, _ = k.radial_extremes3(v, cx, cy, cz, CHUNK, False)
+        best_hi, best_lo, i_hi, i_lo = float(best_hi), float(best_lo), int(i_hi), int(i_lo)
+        if select is None:
+            return best_hi, i_hi, best_lo, i_lo, np.zeros(0, dtype=np.intp), np.zeros(0)
+        lo2, hi2 = select(best_hi, best_lo)
+        idx, d2s = k.radial_outside3(v, cx, cy, cz, float(lo2), float(hi2))
+        return best_hi, i_hi, best_lo, i_lo, idx, d2s
     buf, tmp = np.empty(min(n, CHUNK)), np.empty(min(n, CHUNK))
     best_hi, i_hi, best_lo, i_lo = -np.inf, 0, np.inf, 0
     idx_parts, d2_parts = [], []

@@ -25,16 +25,22 @@ from reference.solvers.sphere.common import algebraic_centre, raise_if_coplanar,
 from reference.verifier.certificate import Certificate, verify
 from reference.verifier.circle import distinct_indices, slack_of
 from reference.verifier.sphere import MAX_MZ_SUBSET
-from reference.exact.passes import blocks, CHUNK
+from reference.exact.passes import blocks, CHUNK, kernels
+from reference.solvers.passes import _kernels as solver_kernels
 from reference.exact.points import PointSet
 from reference.verifier.sphere_geometry import (bbox3, exact_candidate3, extent3, extremes3,
                                                 mz_candidate_rows, radial_pass3, sq_dist3)
 
 
-def subset_mz(Q: np.ndarray, chunk: int = 20000):
+def subset_mz(Q: np.ndarray, chunk: int = 20000, fast=None):
     """Best candidate centre of the few points ``Q`` (local float coordinates), ranked in
-    plain floats: ``(width, row, centre)`` (the proof is the verifier's, not this)."""
+    plain floats: ``(width, row, centre)`` (the proof is the verifier's, not this).
+    ``fast``: the compiled solver kernels (:mod:`reference.solvers._kernels`), which rank
+    the same candidates in one loop (used for large data, which has numba loaded)."""
     rows = mz_candidate_rows(Q.shape[0])
+    if fast is not None:
+        w, k, c = fast.subset_mz_rank(np.ascontiguousarray(Q, dtype=np.float64), rows)
+        return (float(w), rows[k], c) if k >= 0 else (np.inf, None, None)
     best = (np.inf, None, None)
     for a in range(0, rows.shape[0], chunk):
         r = rows[a:a + chunk]
@@ -65,6 +71,14 @@ def far_near(v, c, k: int):
     farthest / nearest on: ``far[0]`` and ``near[0]`` are the float extremes."""
     n = v.shape[0]
     kb = max(1, -(-k // -(-n // CHUNK)))
+    kern = kernels(n)
+    if kern is not None and kb == 1 and n > 2 * CHUNK and v.dtype == np.float64:
+        # the same rows as the blocks below (first of ties), in one compiled loop
+        *_, bmax, bmin = kern.radial_extremes3(v, *(float(t) for t in c), CHUNK, True)
+        d2 = ((v[bmax] - c) ** 2).sum(axis=1), ((v[bmin] - c) ** 2).sum(axis=1)
+        far = sorted(zip((-d2[0]).tolist(), bmax.tolist()))
+        near = sorted(zip(d2[1].tolist(), bmin.tolist()))
+        return [i for _, i in far[:k]], [i for _, i in near[:k]]
     buf, tmp = np.empty(min(n, CHUNK)), np.empty(min(n, CHUNK))
     far, near = [], []
     for a, b in blocks(n):
@@ -82,7 +96,7 @@ def far_near(v, c, k: int):
     return [i for _, i in sorted(far)[:k]], [i for _, i in sorted(near)[:k]]
 
 
-def _exchange(ps, v, c, S, k: int, cap: int = 10, max_it: int = 40):
+def _exchange(ps, v, c, S, k: int, cap: int = 10, max_it: int = 40, fast=None):
     """Exchange from the start set ``S``: the subset's best candidate (floats), then one
     pass over every point; the farthest and the nearest join ``S`` while they stick out
     of the subset's shell by more than rounding.  A subset growing beyond ``cap`` points
@@ -99,7 +113,7 @@ def _exchange(ps, v, c, S, k: int, cap: int = 10, max_it: int = 40):
     while len(S) <= MAX_MZ_SUBSET and nit < max_it:
         nit += 1
         o = v[S[0]]
-        w, row_s, c_loc = subset_mz(v[S] - o)
+        w, row_s, c_loc = subset_mz(v[S] - o, fast=fast)
         if row_s is None:
             row = None
             break
@@ -121,7 +135,7 @@ def _exchange(ps, v, c, S, k: int, cap: int = 10, max_it: int = 40):
     return S, row, c, nit, done, seed
 
 
-def _reseeded_exchange(ps, v, c, seed, k: int = 3, rounds: int = 4):
+def _reseeded_exchange(ps, v, c, seed, k: int = 3, rounds: int = 4, fast=None):
     """Exchanges restarted from the ``k`` farthest and ``k`` nearest points about the
     last centre (``seed`` first): about a centre near the optimum those few points (plus
     the exchange's additions) are usually an essential subset already, so the verifier
@@ -130,7 +144,7 @@ def _reseeded_exchange(ps, v, c, seed, k: int = 3, rounds: int = 4):
     converged) and the other subsets seen (fallbacks for the certificate)."""
     best, seen, nit = None, [], 0
     for _ in range(rounds):
-        S, row, c2, k_it, done, seed = _exchange(ps, v, c, seed, k)
+        S, row, c2, k_it, done, seed = _exchange(ps, v, c, seed, k, fast=fast)
         nit += k_it
         seen.append(S)
         if best is None or (done and (not best[4] or len(S) < len(best[0]))):
@@ -159,7 +173,7 @@ def _pool(ps, v, c, rho: float):
     return PointSet(v[idx], text), idx
 
 
-def _start(ps, v, k: int = 3, sample: int = 20_000):
+def _start(ps, v, k: int = 3, sample: int = 20_000, fast=None):
     """A start centre and set: the Kasa centre of a sample, moved (for large data) by
     reseeded exchanges on every ``ceil(n / sample)``-th point, whose passes cost a few
     percent of one over all points; then the ``k`` farthest and nearest of all points."""
@@ -168,7 +182,7 @@ def _start(ps, v, k: int = 3, sample: int = 20_000):
     if v.shape[0] > 2 * sample:
         w = v[:: -(-v.shape[0] // sample)]
         _, row, cs, _, _, _ = _reseeded_exchange(PointSet(w), w, c, sum(far_near(w, c, k), []),
-                                                 k)
+                                                 k, fast=fast)
         if row is not None and np.all(np.isfinite(cs)):
             c = cs
             d = np.sqrt(((w - c) ** 2).sum(axis=1))
@@ -218,7 +232,8 @@ def minimum_zone_sphere(points, *, certify: bool = True) -> SphereResult:
     ps = sphere_points(points, "points", 5)
     ps.prefetch_sha256()
     v = ps.values
-    c0, seed, rho = _start(ps, v)
+    fast = solver_kernels(ps.n)  # numba is loaded for data this large anyway
+    c0, seed, rho = _start(ps, v, fast=fast)
     raise_if_coplanar(ps, "points", hint=seed)
     done = False
     if rho is not None and rho > 0:
@@ -227,11 +242,11 @@ def minimum_zone_sphere(points, *, certify: bool = True) -> SphereResult:
         pos = {int(i): t for t, i in enumerate(pool)}
         if all(i in pos for i in seed):
             S, row, c, nit, others, done = _reseeded_exchange(qs, qs.values, c0,
-                                                              [pos[i] for i in seed])
+                                                              [pos[i] for i in seed], fast=fast)
             done = done and bool(np.linalg.norm(c - c0) <= 0.9 * rho)
             S, others = [int(pool[t]) for t in S], [[int(pool[t]) for t in o] for o in others]
     if not done:
-        S, row, c, nit, others, _ = _reseeded_exchange(ps, v, c0, seed)
+        S, row, c, nit, others, _ = _reseeded_exchange(ps, v, c0, seed, fast=fast)
     C = None
     if row is not None:
         C = exact_candidate3([ps.exact(i) for i in S], row)
