@@ -1,13 +1,16 @@
 """Benchmark: the 3-D elements (sphere, cylinder, cone) against one numpy pass, in the same run.
 
-Usage: ``python bench/bench_elements.py [--sizes 1e3,1e5,1e6] [--repeat 3] [--only sphere]``
+Usage: ``python bench/bench_elements.py [--sizes 1e3,1e5,1e6] [--repeat 3] [--large-repeat 1]
+[--clock wall|cpu] [--only sphere]``
 
 The baseline is the one every ``bench/`` script shares (``bench/_baseline.py``): one numpy
 pass over the columns of the (n, 3) input, the heights ``x*n0 + y*n1 + z*n2`` along a fixed
 normal.  Each method is timed
 end to end on the same array (validation, solve and, for the associations with a
-certificate, the independent verification), the minimum over ``--repeat`` runs for both the
-method and the baseline, so the ratio is robust to a noisy shared machine.  Accuracy is
+certificate, the independent verification), the minimum over ``--repeat`` runs
+(``--large-repeat`` above 1e5 points) for the method and over five times as many for the
+baseline, so the ratio is robust to a noisy shared machine; every element is first run
+once on 40,000 points, so that no timed call pays numba's import and cache load.  Accuracy is
 tracked beside time: the verdict and, for brackets, the proved gap ``upper - lower``.
 
 Targets at 1e6 points (docs/architecture.md, "Adding a feature"; the 3-D elements' issue):
@@ -23,7 +26,7 @@ import time
 import numpy as np
 
 import reference
-from _baseline import baseline_seconds
+from _baseline import baseline_seconds, best_seconds, set_clock
 
 _METHODS = {
     "sphere": ("least_squares_sphere", "minimum_zone_sphere", "minimum_circumscribed_sphere",
@@ -63,12 +66,24 @@ def data(element, n, seed=0):
 
 
 def best_time(fn, repeat):
-    best, out = float("inf"), None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
+    """The least time of ``repeat`` calls (the clock chosen with ``--clock``) and the last
+    result."""
+    return best_seconds(fn, repeat)
+
+
+def warm_up(element):
+    """One call of every method but the inscribed ones (seconds on 40,000 points, and they
+    use no compiled kernel) on 40,000 points, above the compiled kernels' threshold, so
+    that no timed call pays numba's import and cache load (about 0.6 s, once per process):
+    the seconds it took."""
+    P = data(element, 40_000, seed=1)
+    t0 = time.perf_counter()
+    for name in _METHODS[element][:3]:
+        try:
+            getattr(reference, name)(P)
+        except reference.InvalidInputError:
+            pass
+    return time.perf_counter() - t0
 
 
 def main(argv=None):
@@ -76,9 +91,18 @@ def main(argv=None):
     ap.add_argument("--sizes", default="1e3,1e5,1e6")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--only", choices=sorted(_METHODS), action="append")
+    ap.add_argument("--large-repeat", type=int, default=1,
+                    help="runs above 1e5 points (default 1: the cone takes minutes)")
+    ap.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                    help="cpu: the process's CPU time (a shared machine disturbs it less; "
+                         "the hash thread's time counts)")
     args = ap.parse_args(argv)
+    set_clock(args.clock)
     sizes = [int(float(s)) for s in args.sizes.split(",")]
+    print(f"clock={args.clock}; ratio = method time / one pass x*n0 + y*n1 + z*n2 (same run)")
     for element in args.only or list(_METHODS):
+        print(f"{element}: warm-up (imports, compiled kernels) {warm_up(element):.2f} s",
+              flush=True)
         for n in sizes:
             P = data(element, n)
             tb = baseline_seconds(P, 5 * args.repeat)
@@ -89,7 +113,7 @@ def main(argv=None):
                     cells.append(f"{name}: not available")
                     continue
                 try:
-                    t, res = best_time(lambda: fn(P), args.repeat if n <= 1e5 else 1)
+                    t, res = best_time(lambda: fn(P), args.repeat if n <= 1e5 else args.large_repeat)
                 except reference.InvalidInputError as exc:
                     cells.append(f"{name}: refused ({str(exc)[:40]})")
                     continue
