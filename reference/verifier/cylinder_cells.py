@@ -83,12 +83,73 @@ def cell_corners(face: int, level: int, i: int, j: int):
 def cell_angle(u, corners):
     """Rational ``(sin_hi, omc_hi)`` with ``sin(d) <= sin_hi``, ``1 - cos(d) <= omc_hi``,
     ``d`` the largest angle between the line of ``u`` (unit) and a direction of the cell;
-    ``None`` when a corner is at 90 degrees or more (see the module docstring)."""
-    dots = [sum(a * b for a, b in zip(u, c)) for c in corners]
+    ``None`` when a corner is at 90 degrees or more (see the module docstring).
+
+    Over integers (:func:`_angle_bounds`): ``u = U / q`` and the corners ``c = C / L`` over
+    common denominators, so ``u.c / |c| = U.C / (q |C|)``.
+
+    Examples
+    --------
+    The square ``[0, 1]^2`` of the face ``z = 1`` about ``e_z``: its farthest corner
+    ``(1, 1, 1)`` has ``cos^2 = 1/3``:
+
+    >>> s, m = cell_angle(stereo_direction(Fraction(0), Fraction(0)), cell_corners(2, 1, 1, 1))
+    >>> s * s >= Fraction(2, 3), (1 - m) ** 2 <= Fraction(1, 3), float(s) < 0.8166
+    (True, True, True)
+    """
+    qu = math.lcm(*(Fraction(t).denominator for t in u))
+    U = [Fraction(t).numerator * (qu // Fraction(t).denominator) for t in u]
+    L = math.lcm(*(Fraction(t).denominator for c in corners for t in c))
+    Cs = [[Fraction(t).numerator * (L // Fraction(t).denominator) for t in c] for c in corners]
+    return _angle_bounds(U, qu, Cs)
+
+
+def cell_angle_of(face: int, level: int, i: int, j: int, X: Fraction, Y: Fraction):
+    """:func:`cell_angle` of the cell's direction :func:`stereo_direction` ``(X, Y)`` and its
+    :func:`cell_corners`, from integers alone: ``u = U / q`` of :func:`integer_frame`, the
+    corners ``L c`` with ``L = 2^level`` (``-1 + i 2/L = (2i - L) / L``; a positive scale
+    changes no angle).  The same rationals as ``cell_angle(stereo_direction(X, Y),
+    cell_corners(face, level, i, j))``.
+
+    Examples
+    --------
+    >>> X, Y = Fraction(1, 7), Fraction(-2, 9)
+    >>> cell_angle_of(2, 3, 5, 2, X, Y) == cell_angle(stereo_direction(X, Y),
+    ...                                                cell_corners(2, 3, 5, 2))
+    True
+    """
+    U, _, _, q = integer_frame(Fraction(X), Fraction(Y))
+    L = 1 << level
+    Cs = []
+    for s in (2 * i - L, 2 * i + 2 - L):
+        for t in (2 * j - L, 2 * j + 2 - L):
+            c = [s, t]
+            c.insert(face, L)
+            Cs.append(c)
+    return _angle_bounds(U, q, Cs)
+
+
+def _angle_bounds(U, q, Cs):
+    """:func:`cell_angle` of ``u = U / q`` (unit) and the integer corner vectors ``Cs``:
+    ``cos(d) >= cos_lo = min_c |U.C| / (q H_C)`` with ``H_C >= |C|`` (``H_C = ceil(sqrt(|C|^2
+    4^K)) / 2^K``, ``K`` so that ``H_C`` has about 112 bits: ``H_C <= |C| (1 + 2^-110)``),
+    the least of these rationals found by integer cross-multiplication; ``cos_lo`` is capped
+    at 1, ``sin_hi`` the upper rational square root of ``1 - cos_lo^2``."""
+    dots = [U[0] * c[0] + U[1] * c[1] + U[2] * c[2] for c in Cs]
     if not (all(d > 0 for d in dots) or all(d < 0 for d in dots)):
         return None
-    cos_lo = min(abs(d) / sqrt_bounds(sum(x * x for x in c))[1] for d, c in zip(dots, corners))
-    cos_lo = min(cos_lo, Fraction(1))
+    num = den = None
+    for d, c in zip(dots, Cs):
+        N = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
+        K = max(0, 112 - N.bit_length() // 2)
+        M = N << (2 * K)
+        H = math.isqrt(M)
+        if H * H < M:
+            H += 1
+        a, b = abs(d) << K, q * H     # |u.c| / |c| >= a / b
+        if num is None or a * den < num * b:
+            num, den = a, b
+    cos_lo = min(Fraction(num, den), Fraction(1))
     sin_hi = sqrt_bounds(1 - cos_lo * cos_lo)[1]
     return sin_hi, 1 - cos_lo
 
@@ -178,8 +239,7 @@ def _numerators(ps: PointSet, cell, o):
     each point's coordinates ``n_k / Dq`` (not reduced), or ``None``."""
     f, k, i, j, X, Y, sub = cell[:7]
     X, Y = Fraction(X), Fraction(Y)
-    u = stereo_direction(X, Y)
-    ang = cell_angle(u, cell_corners(f, k, i, j))
+    ang = cell_angle_of(f, k, i, j, X, Y)
     if ang is None:
         return None
     U, E1, E2, q = integer_frame(X, Y)

@@ -20,7 +20,8 @@ from reference.exact.numbers import float_down, float_up, sqrt_bounds
 from reference.exact.points import PointSet, validate_points
 from reference.verifier.circle import slack_of
 from reference.verifier.cylinder import axis_extremes, MAX_CELL_SUBSET, MAX_CELLS, MAX_LEVEL
-from reference.verifier.cylinder_cells import cell_angle, cell_corners, stereo_direction
+from reference.verifier.cylinder_cells import (cell_angle, cell_angle_of, cell_corners,
+                                               integer_frame, stereo_direction)
 from reference.solvers.cylinder._exchange import _exchange_subset, _zone_2d
 from reference.solvers.cylinder._select import _extreme_order, _largest
 from reference.solvers.cylinder.lp_cells import propose, propose_sharp
@@ -434,15 +435,15 @@ def _estimate(v, sub, u, o, sin_d, method, value=None):
 def _cell_geometry(f, k, i, j, star):
     """The cell's direction (stereographic floats) and the sine of its angular radius."""
     X, Y = _cell_direction(f, k, i, j, star)
-    u = stereo_direction(Fraction(X), Fraction(Y))
-    ang = cell_angle(u, cell_corners(f, k, i, j))
+    ang = cell_angle_of(f, k, i, j, Fraction(X), Fraction(Y))
+    U, _, _, q = integer_frame(Fraction(X), Fraction(Y))   # u = U / q (int / int rounds once)
     sin_d = math.inf if ang is None else float(ang[0]) * (1 + 1e-9)
-    return X, Y, np.array([float(t) for t in u]), sin_d
+    return X, Y, np.array([t / q for t in U]), sin_d
 
 
-def _cell_subset(v, pool, glob, u, method, k):
+def _cell_subset(v, pool, glob, u, method, k, centred=None):
     u, e1, e2 = frame(u)
-    c = v[pool] - v[pool].mean(axis=0)
+    c = v[pool] - v[pool].mean(axis=0) if centred is None else centred
     x, y = c @ e1, c @ e2
     cx, cy = kasa(x, y)
     r = np.hypot(x - cx, y - cy)
@@ -477,6 +478,8 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
     if d is None or z is None:
         d, z = distances(v, o, a)
     pool = _pool(v, o, a, d=d, z=z)
+    cpool = v[pool] - v[pool].mean(axis=0)   # the pool centred, for every cell's projection
+    where = {int(t): k for k, t in enumerate(pool)}
     star = _chart(np.asarray(a, float))
     glob = sorted(set(int(i) for i in glob))
     k_sub = 4
@@ -507,16 +510,16 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
             loss = (2 if method == "MZ" else 1) * rho_pool * (sin_d + sin_d * sin_d)
             return _near_claim(f, k, i, j, X, Y, u, sin_d, upper - loss,
                                [f, k, i, j, X, Y, _cell_subset(v, pool, glob, u, method,
-                                                               k_sub)])
+                                                               k_sub, cpool)])
         # the exchange's small subset first (the verifier's cost grows as its size^4)
-        first = _cell_subset(v, pool, [], u, method, 3 if method == "MZ" else 2)
+        first = _cell_subset(v, pool, [], u, method, 3 if method == "MZ" else 2, cpool)
         # a 2-D value this far above the target closes the cell whatever the rest of the
         # pool: the displacement over the pool (an upper bound of the subset's) and a
         # margin of 1e-9 D for the float estimate against the verifier's rigorous bound
         enough = target + (2 if method == "MZ" else 1) * (
             rho_pool * (sin_d + sin_d * sin_d)) + 1e-9 * ext
         sub, value = _exchange_subset(v, pool, u, method, first, with_value=True,
-                                      enough=enough)
+                                      enough=enough, centred=cpool, where=where)
         lb, cell = _estimate(v, sub, u, of, sin_d, method, value), [f, k, i, j, X, Y, sub]
         if lb >= target:
             return lb, cell
@@ -527,7 +530,8 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
                 # verifies in about the time of two 10-point cells, its four children
                 # cost four)
                 sub, value = _exchange_subset(v, pool, u, method, short, cap=WIDE_CAP,
-                                              rounds=12, with_value=True, enough=enough)
+                                              rounds=12, with_value=True, enough=enough,
+                                              centred=cpool, where=where)
                 est = _estimate(v, sub, u, of, sin_d, method, value)
                 if est > lb:
                     lb, cell = est, [f, k, i, j, X, Y, sub]

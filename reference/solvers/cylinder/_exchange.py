@@ -124,7 +124,8 @@ EXCHANGE_CAP = 10
 
 
 def _exchange_subset(v, pool, u, method, start, cap: int | None = None, rounds: int = 8,
-                     with_value: bool = False, enough: float = math.inf):
+                     with_value: bool = False, enough: float = math.inf, centred=None,
+                     where=None):
     """A small subset of ``pool`` whose projection along ``u`` has (in floats) nearly the
     2-D minimum zone (MZ) or smallest circle (MC) of the whole projected pool: from
     ``start`` (indices of data points), add the pool's farthest (and, MZ, nearest) point
@@ -133,13 +134,16 @@ def _exchange_subset(v, pool, u, method, start, cap: int | None = None, rounds: 
     size, so the essential points are what a cell needs.  ``with_value``: also return
     the subset's float 2-D value when the exchange computed it last (else ``None``).
     ``enough``: stop as soon as the subset's 2-D value reaches it (a cell far from the
-    optimum needs a bound, not the pool's zone: fewer points verify faster)."""
+    optimum needs a bound, not the pool's zone: fewer points verify faster).  ``centred``,
+    ``where``: ``v[pool]`` minus its mean and ``{data index: pool position}``, if the caller
+    keeps them (the same values as computed here)."""
     from reference.solvers.cylinder._common import frame  # _common imports this module
     cap = EXCHANGE_CAP if cap is None else cap
     u, e1, e2 = frame(u)
-    c = v[pool] - v[pool].mean(axis=0)
+    c = v[pool] - v[pool].mean(axis=0) if centred is None else centred
     Q = np.column_stack([c @ e1, c @ e2])
-    where = {int(t): k for k, t in enumerate(pool)}
+    if where is None:
+        where = {int(t): k for k, t in enumerate(pool)}
     S = [where[int(i)] for i in start if int(i) in where]
     S = list(dict.fromkeys(S))
     tol = 1e-12 * float(np.abs(Q).max())
