@@ -26,7 +26,9 @@ from reference.exact.points import PointSet
 from reference.verifier import cylinder as vcyl
 from reference.verifier.circle import closing_target, slack_of
 from reference.verifier.circle_geometry import exact_candidate_centre, mzc_interval_lower_many
-from reference.verifier.cylinder_cells import cell_coordinates, project_cell_floats
+from reference.verifier.cylinder_cells import (cell_angle, cell_angle_of, cell_coordinates,
+                                               cell_corners, project_cell_floats,
+                                               stereo_direction)
 
 
 def exact_mzc_upper(pts):
@@ -182,3 +184,35 @@ def test_cells_out_of_float_range_are_left_to_the_per_cell_path():
     ps = PointSet(P)
     cell = (2, 2, 1, 1, Fraction(0), Fraction(0), list(range(10)))
     assert vcyl.mz_cells_lower_fast(ps, [cell], [Fraction(0)] * 3, 0.0) == {}
+
+
+def former_cell_angle(u, corners):
+    """``cell_angle`` as it was, in rationals (the reference for the integer version)."""
+    dots = [sum(a * b for a, b in zip(u, c)) for c in corners]
+    if not (all(d > 0 for d in dots) or all(d < 0 for d in dots)):
+        return None
+    cos_lo = min(abs(d) / sqrt_bounds(sum(x * x for x in c))[1] for d, c in zip(dots, corners))
+    cos_lo = min(cos_lo, Fraction(1))
+    return sqrt_bounds(1 - cos_lo * cos_lo)[1], 1 - cos_lo
+
+
+def test_integer_cell_angle_is_the_former_rational_one():
+    rng = np.random.default_rng(5)
+    seen = 0
+    for _ in range(300):
+        f, k = int(rng.integers(3)), int(rng.integers(0, 50))
+        i, j = (int(x) for x in rng.integers(0, 1 << k, 2))
+        if rng.uniform() < 0.7:   # the cell's centre, as the solvers name it (else anywhere)
+            side = 2.0 / (1 << k)
+            w = [-1 + (i + 0.5) * side, -1 + (j + 0.5) * side]
+            w.insert(f, 1.0)
+            w = np.array(w) / np.linalg.norm(w)
+            w = -w if w[2] < 0 else w
+            X, Y = Fraction(w[0] / (1 + w[2])), Fraction(w[1] / (1 + w[2]))
+        else:
+            X, Y = (Fraction(float(t)) for t in rng.uniform(-1.5, 1.5, 2))
+        u, cs = stereo_direction(X, Y), cell_corners(f, k, i, j)
+        want = former_cell_angle(u, cs)
+        assert cell_angle(u, cs) == want == cell_angle_of(f, k, i, j, X, Y)
+        seen += want is not None
+    assert seen > 200
