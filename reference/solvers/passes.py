@@ -20,6 +20,15 @@ def _kernels(n: int):
     return k
 
 
+def _kernels3d(n: int):
+    """The compiled sums of :mod:`reference.solvers._kernels3d` (the sphere's solvers and
+    the 3-D least-squares start) for ``n`` rows, or ``None`` as :func:`_kernels`."""
+    if _exact_kernels(n) is None:
+        return None
+    from reference.solvers import _kernels3d as k
+    return k
+
+
 def bbox(v: np.ndarray):
     """(xmin, xmax, ymin, ymax) of an (n, 2) array."""
     x, y = v[:, 0], v[:, 1]

@@ -28,7 +28,7 @@ import numpy as np
 from reference._errors import InvalidInputError
 from reference.exact.points import PointSet, validate_points
 from reference.solvers.flat import total_least_squares
-from reference.solvers.passes import _kernels
+from reference.solvers.passes import _kernels3d
 
 #: relative thickness (smallest / largest principal spread) below which float64 cannot
 #: tell the data from degenerate; exactly degenerate data are named as such
@@ -125,7 +125,7 @@ def _centre_float(ps: PointSet):
 
     x = ps.values
     n = ps.n
-    k = _kernels(n) if x.flags.c_contiguous and x.dtype == np.float64 else None
+    k = _kernels3d(n) if x.flags.c_contiguous and x.dtype == np.float64 else None
     S = np.empty((3, 3))
     if k is not None:  # the same differences in two compiled passes (sums in blocks)
         yt, m1, s6 = k.centred_scatter(x)

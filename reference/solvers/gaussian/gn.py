@@ -76,7 +76,7 @@ def normal_equations(model, yt, state, ws: Workspace, jac: bool = True):
     """One pass: ``(A, g, ssr, ext)`` at ``state`` (module docstring); ``ext`` is the
     elementwise maximum over the blocks of what ``model.kernel`` returns.  Without ``jac``
     only ``ssr`` and ``ext`` (``A`` and ``g`` are ``None``).  A model with a ``fused``
-    method (a compiled pass, :mod:`reference.solvers._kernels`) computes all of it in one
+    method (a compiled pass, :mod:`reference.solvers._kernels3d`) computes all of it in one
     loop when the data are large enough for the compiled kernels (it returns ``None``
     otherwise, and the blocks below run)."""
     fused = getattr(model, "fused", None)

@@ -9,7 +9,7 @@ import numpy as np
 from reference._errors import InvalidInputError
 from reference.solvers.gaussian.common import Local, prepare
 from reference.solvers.gaussian.gn import OnAxis, fit, subsample
-from reference.solvers.passes import _kernels
+from reference.solvers.passes import _kernels3d
 from reference.solvers.results3d import SphereResult
 
 
@@ -48,9 +48,9 @@ class SphereModel:
     @staticmethod
     def fused(yt, state, jac=True):
         """:func:`~reference.solvers.gaussian.gn.normal_equations` in one compiled pass
-        (:func:`reference.solvers._kernels.sphere_normal_eq`, sums in blocks), or ``None``
+        (:func:`reference.solvers._kernels3d.sphere_normal_eq`, sums in blocks), or ``None``
         for data too small for the compiled kernels or without numba."""
-        k = _kernels(yt.shape[1]) if yt.dtype == np.float64 else None
+        k = _kernels3d(yt.shape[1]) if yt.dtype == np.float64 else None
         if k is None:
             return None
         c, R = state

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from fractions import Fraction
-import math
 
 import numpy as np
 

@@ -26,7 +26,7 @@ from reference.verifier.certificate import Certificate, verify
 from reference.verifier.circle import distinct_indices, slack_of
 from reference.verifier.sphere import MAX_MZ_SUBSET
 from reference.exact.passes import blocks, CHUNK, kernels
-from reference.solvers.passes import _kernels as solver_kernels
+from reference.solvers.passes import _kernels3d as solver_kernels
 from reference.exact.points import PointSet
 from reference.verifier.sphere_geometry import (bbox3, exact_candidate3, extent3, extremes3,
                                                 mz_candidate_rows, radial_pass3, sq_dist3)
@@ -35,7 +35,7 @@ from reference.verifier.sphere_geometry import (bbox3, exact_candidate3, extent3
 def subset_mz(Q: np.ndarray, chunk: int = 20000, fast=None):
     """Best candidate centre of the few points ``Q`` (local float coordinates), ranked in
     plain floats: ``(width, row, centre)`` (the proof is the verifier's, not this).
-    ``fast``: the compiled solver kernels (:mod:`reference.solvers._kernels`), which rank
+    ``fast``: the compiled solver kernels (:mod:`reference.solvers._kernels3d`), which rank
     the same candidates in one loop (used for large data, which has numba loaded)."""
     rows = mz_candidate_rows(Q.shape[0])
     if fast is not None:
