@@ -8,7 +8,29 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference.solvers._kernels import _add8, _B, _jit
+import numba
+
+from reference.solvers._kernels import _add8, _B, _FLAGS, _jit
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _add6(acc, k, s0, s1, s2, s3, s4, s5):
+    """``acc[k:k + 6] += (s0, ..., s5)``."""
+    acc[k] += s0
+    acc[k + 1] += s1
+    acc[k + 2] += s2
+    acc[k + 3] += s3
+    acc[k + 4] += s4
+    acc[k + 5] += s5
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _offset(x, y, z, i, c0, c1, c2):
+    """``(w, |w|^2)``, ``w = (x_i, y_i, z_i) - c``."""
+    w0 = x[i] - c0
+    w1 = y[i] - c1
+    w2 = z[i] - c2
+    return w0, w1, w2, w0 * w0 + w1 * w1 + w2 * w2
 
 
 @_jit
@@ -33,10 +55,7 @@ def sphere_normal_eq(yt, c0, c1, c2, R, jac):
         t0 = t1 = t2 = t3 = t4 = t5 = 0.0
         if jac:
             for i in range(a, b):
-                w0 = x[i] - c0
-                w1 = y[i] - c1
-                w2 = z[i] - c2
-                q = w0 * w0 + w1 * w1 + w2 * w2
+                w0, w1, w2, q = _offset(x, y, z, i, c0, c1, c2)
                 buf[i - a] = q
                 d = np.sqrt(q)
                 e = d - R
@@ -60,10 +79,7 @@ def sphere_normal_eq(yt, c0, c1, c2, R, jac):
                 t5 += e
         else:
             for i in range(a, b):
-                w0 = x[i] - c0
-                w1 = y[i] - c1
-                w2 = z[i] - c2
-                q = w0 * w0 + w1 * w1 + w2 * w2
+                q = _offset(x, y, z, i, c0, c1, c2)[3]
                 buf[i - a] = q
                 e = np.sqrt(q) - R
                 t4 += e * e
@@ -71,12 +87,7 @@ def sphere_normal_eq(yt, c0, c1, c2, R, jac):
             hi = max(hi, buf[j])
             lo = min(lo, buf[j])
         _add8(acc, s0, s1, s2, s3, s4, s5, s6, s7)
-        acc[8] += t0
-        acc[9] += b - a
-        acc[10] += t1
-        acc[11] += t2
-        acc[12] += t3
-        acc[13] += t5
+        _add6(acc, 8, t0, b - a, t1, t2, t3, t5)
         acc[14] += t4
     return acc, hi, lo
 
@@ -126,12 +137,7 @@ def centred_scatter(x):
             q3 += d1 * d1
             q4 += d1 * d2
             q5 += d2 * d2
-        S[0] += q0
-        S[1] += q1
-        S[2] += q2
-        S[3] += q3
-        S[4] += q4
-        S[5] += q5
+        _add6(S, 0, q0, q1, q2, q3, q4, q5)
     return yt, m, S
 
 
