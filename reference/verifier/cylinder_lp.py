@@ -269,7 +269,8 @@ def _box_min(aff, h, T, face=None):
 def sharp_lower(ell, ups, P, h, T, sharp, mc: bool):
     """The sharp sub-boxes' bound (module docstring): a rational at most the zone width
     (MZ) or the largest distance (MC) of the subset about every axis with ``|delta|_inf <=
-    h, |tau|_inf <= T``; ``None`` when a weight vector sums to 0 or no point has ``m > 0``.
+    h, |tau|_inf <= T``; ``None`` when a weight vector sums to 0, no point has ``m > 0`` or
+    the numbers' common denominator is too large (:data:`MAX_DENOMINATOR_BITS`).
     ``ell``, ``ups``: the affine ``l_i`` (without ``kappa``) and ``v_j`` (``None`` where
     ``m_j = 0``); ``P``: exact ``(P_x, P_y, w)``; ``sharp`` from :func:`read_sharp`.
 
@@ -328,40 +329,91 @@ def _sharp(ell, ups, P, h, T, sharp, mc):
         if not ms:
             return None
         half_m = _up(0.5 / float(min(ms)))
-    Qs = {}
+    gf = [[abs(float(x)) for x in g] for g in grid]
 
-    def Q(t):
-        if t not in Qs:
-            t0, t1, t2, t3 = (abs(float(x)) for x in t)
-            tt = _up(_up_square(t2) + _up_square(t3))
-            val = _up(K * tt)
-            if not mc:
-                sq = _up(_norm_up(t0, t1) + _up(wmax * _up(math.sqrt(tt))))
-                val = _up(val + _up(_up_square(sq) * half_m))
-            if not math.isfinite(val):
-                raise OverflowError("Q beyond the float range")
-            Qs[t] = Fraction(val)
-        return Qs[t]
+    def Q(v):
+        # Q at the grid point of indices v (|float(x)| of each coordinate: its magnitude
+        # correctly rounded, which _float_up / _norm_up then bound from above)
+        t0, t1, t2, t3 = (gf[b][v[b]] for b in range(4))
+        tt = _up(_up_square(t2) + _up_square(t3))
+        val = _up(K * tt)
+        if not mc:
+            sq = _up(_norm_up(t0, t1) + _up(wmax * _up(math.sqrt(tt))))
+            val = _up(val + _up(_up_square(sq) * half_m))
+        if not math.isfinite(val):
+            raise OverflowError("Q beyond the float range")
+        return Fraction(val)
 
     lows = _dyadic(ell, hw, False)
     highs = None if mc else _dyadic([u[:2] if u is not None else None for u in ups], hw, True)
+    verts = [list(product(*[(1, 2) if k >> b & 1 else (0, 1) for b in range(4)]))
+             for k in range(len(duals))]
+    Qv = {v: Q(v) for v in set(v for vs in verts for v in vs)}
+    return _vertex_min_integers(lows, highs, duals, grid, verts, Qv, mc)
+
+
+#: most bits of the common denominator :func:`_vertex_min_integers` works over (a float
+#: certificate needs about 1,100; only rationals chosen to be coprime come near this)
+MAX_DENOMINATOR_BITS = 1 << 16
+
+
+def _vertex_min_integers(lows, highs, duals, grid, verts, Qv, mc):
+    """The least ``A_k(t) - Q(t)`` over the sub-boxes ``k`` and their vertices ``t`` (module
+    docstring, *Sharp sub-boxes*), exactly, in integers; ``None`` when a weight total is 0
+    or the common denominator has more than :data:`MAX_DENOMINATOR_BITS` bits.
+
+    Every number ``x`` here (the float-coefficient affine functions, the weights, the grid,
+    ``Q``: floats, i.e. dyadic, for a solver's certificate) is rational; with ``D`` the
+    least common multiple of their denominators, ``X = x D`` is an integer.  With the
+    weight totals ``ty = sum y``, ``tz = sum z`` (nonnegative weights: ``> 0`` unless 0),
+    ``A_k = (sum y_i l_i) / ty - (sum z_j v_j) / tz`` and ``(A_k - Q) ty tz D^4 = S = (N_y
+    TZ - N_z TY) D + sum_b (G_yb TZ - G_zb TY) T_b - Q' TY TZ D`` in the integers ``N =
+    sum Y L`` (``D^2`` times the weighted constant), ``G_b`` likewise, ``TY = ty D``, ``T_b
+    = t_b D``, ``Q' = Q D`` (MC: no ``z``, ``TZ = 1``, ``S = (A_k - Q) ty D^3``).  For each
+    ``k`` the least ``S`` over its vertices gives the least value, divided once by ``TY TZ
+    D^2`` (positive)."""
+    nums = [x for t in lows for x in (t[0],) + t[1]] + [x for g in grid for x in g]
+    nums += [x for t in (highs or ()) if t is not None for x in (t[0],) + t[1]]
+    nums += list(Qv.values()) + [w for y, z in duals for w in (*y, *z)]
+    dens = set(Fraction(x).denominator for x in nums)
+    D = math.lcm(*dens)
+    if D.bit_length() > MAX_DENOMINATOR_BITS:
+        return None
+
+    def up(x):
+        x = Fraction(x) if not isinstance(x, (int, Fraction)) else x
+        return x.numerator * (D // x.denominator)
+
+    L = [(up(c), [up(g) for g in G]) for c, G in lows]
+    H = None if mc else [None if t is None else (up(t[0]), [up(g) for g in t[1]])
+                         for t in highs]
+    Gr = [[up(x) for x in g] for g in grid]
+    Qi = {v: up(q) for v, q in Qv.items()}
     best = None
     for k, (yw, zw) in enumerate(duals):
-        a = _affine(lows, yw)
-        if a is None:
+        Y = [up(w) for w in yw]
+        ty = sum(Y)
+        if ty == 0:
             return None
-        if not mc:
-            b = _affine([u or (0, (0, 0, 0, 0)) for u in highs],
-                        [z if u is not None else 0 for z, u in zip(zw, highs)])
-            if b is None:
+        Ny = sum(w * c for w, (c, _) in zip(Y, L) if w)
+        Gy = [sum(w * G[b] for w, (_, G) in zip(Y, L) if w) for b in range(4)]
+        if mc:
+            tz, S0, Sb = 1, Ny * D, Gy
+        else:
+            Z = [up(w) if t is not None else 0 for w, t in zip(zw, H)]
+            tz = sum(Z)
+            if tz == 0:
                 return None
-            a = (a[0] - b[0], [p - q for p, q in zip(a[1], b[1])])
-        a0, g = a
-        sides = [(1, 2) if k >> b & 1 else (0, 1) for b in range(4)]
-        for v in product(*sides):
-            t = tuple(grid[b][v[b]] for b in range(4))
-            val = a0 + sum(gb * tb for gb, tb in zip(g, t) if gb) - Q(t)
-            best = val if best is None else min(best, val)
+            Nz = sum(w * t[0] for w, t in zip(Z, H) if w)
+            Gz = [sum(w * t[1][b] for w, t in zip(Z, H) if w) for b in range(4)]
+            S0 = (Ny * tz - Nz * ty) * D
+            Sb = [Gy[b] * tz - Gz[b] * ty for b in range(4)]
+        qs = ty * tz * D
+        pr = [[Sb[b] * x for x in Gr[b]] for b in range(4)]
+        low = min(S0 + pr[0][v[0]] + pr[1][v[1]] + pr[2][v[2]] + pr[3][v[3]] - Qi[v] * qs
+                  for v in verts[k])
+        val = Fraction(low, ty * tz * D * D)
+        best = val if best is None else min(best, val)
     return best
 
 
