@@ -216,3 +216,50 @@ def test_integer_cell_angle_is_the_former_rational_one():
         assert cell_angle(u, cs) == want == cell_angle_of(f, k, i, j, X, Y)
         seen += want is not None
     assert seen > 200
+
+
+def former_float_candidates(ps, C, An):
+    """``cylinder._float_candidates`` as it was: whole-array temporaries, no blocks."""
+    from reference.exact.numbers import float_up, TINY, U
+    v = ps.values
+    o = v[0]
+    eta = 2.0 ** -1074
+    rep = ps.representation_error()
+    c = [float(C[j] - Fraction(float(o[j]))) for j in range(3)]
+    dc = max(float_up(abs(Fraction(c[j]) - (C[j] - Fraction(float(o[j]))))) for j in range(3))
+    ah = [float(t) for t in An]
+    da = max(float_up(abs(Fraction(ah[k]) - An[k])) for k in range(3))
+    with np.errstate(over="ignore", invalid="ignore"):
+        X, Em, Xm = [], 0.0, 0.0
+        for j in range(3):
+            t = v[:, j] - o[j]
+            X.append(t - c[j])
+            xm = float(np.abs(X[j]).max())
+            Xm = max(Xm, xm)
+            Em = max(Em, rep + dc + U / (1 - U) * (float(np.abs(t).max()) + xm))
+        cr = [X[1] * ah[2] - X[2] * ah[1], X[2] * ah[0] - X[0] * ah[2],
+              X[0] * ah[1] - X[1] * ah[0]]
+        Cm = max(float(np.abs(q).max()) for q in cr)
+        sh = cr[0] * cr[0] + cr[1] * cr[1]
+        sh += cr[2] * cr[2]
+        ec = 2 * Em + 2 * (Xm + Em) * da + 2 * U * Xm + U * (1 + 2 * U) * Cm + 2 * eta
+        e = 1.01 * (3 * ec * (2 * Cm + ec) + 9 * U * (1 + U) ** 2 * Cm * Cm + 3 * eta) + TINY
+        if not (math.isfinite(e) and np.all(np.isfinite(sh))):
+            return None
+        top = np.flatnonzero(sh >= math.nextafter(float(sh.max()) - 2 * e, -math.inf))
+        bot = np.flatnonzero(sh <= math.nextafter(float(sh.min()) + 2 * e, math.inf))
+    return top, bot
+
+
+@pytest.mark.parametrize("scale, offset", [(1.0, 100.0), (1e-150, 0.0), (1e140, 3e140),
+                                           (1.0, 1e9), (1e300, 0.0)])
+def test_blocked_float_filter_is_the_whole_array_filter(scale, offset):
+    P = (_cylinder(2 * vcyl._FILTER_BLOCK + 77, seed=4) - 100) * scale + offset
+    P[5] = P[9]                            # a tie
+    ps = PointSet(P)
+    C = [Fraction(float(x)) for x in P.mean(axis=0)]
+    An = [Fraction(1, 3), Fraction(-2, 7), Fraction(1)]
+    got, want = vcyl._float_candidates(ps, C, An), former_float_candidates(ps, C, An)
+    assert (got is None) == (want is None) == (scale == 1e300)   # 1e300: squares overflow
+    if want is not None:
+        assert all(np.array_equal(g, w) for g, w in zip(got, want))

@@ -21,6 +21,8 @@ from reference.verifier import cylinder as vcyl
 from reference.verifier import cylinder_lp as vl
 from reference.verifier.cylinder_cells import _float_up, _up, _up_square, cell_coordinates
 
+from test_cylinder_fast_cells import _cylinder   # the bench's lobed cylinder
+
 
 def former_sharp(ell, ups, P, h, T, sharp, mc):
     """``cylinder_lp._sharp`` as it was: rationals throughout."""
@@ -66,15 +68,6 @@ def former_sharp(ell, ups, P, h, T, sharp, mc):
             val = a0 + sum(gb * tb for gb, tb in zip(g, t) if gb) - Q(t)
             best = val if best is None else min(best, val)
     return best
-
-
-def _cylinder(n, seed, rel=1e-4):
-    rng = np.random.default_rng(seed)
-    th, h = rng.uniform(0, 2 * np.pi, n), rng.uniform(0, 30, n)
-    rr = 10 * (1 + rel * np.cos(3 * th) * np.cos(np.pi * h / 30) / 2)
-    P = np.column_stack([rr * np.cos(th), rr * np.sin(th), h])
-    Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
-    return P @ Q.T + 100
 
 
 @pytest.mark.parametrize("method", ["MZ", "MC"])

@@ -288,7 +288,9 @@ def _float_candidates(ps: PointSet, C, An):
       and the three squares and two sums add at most ``3u (1+u)^2 3 Cm^2 + 3 eta``;
 
     ``e`` is their sum times ``1.01`` (absorbing the second-order terms) plus ``TINY``;
-    the thresholds ``max s^ - 2e``, ``min s^ + 2e`` are rounded outward by one ulp."""
+    the thresholds ``max s^ - 2e``, ``min s^ + 2e`` are rounded outward by one ulp.  The
+    pass runs in blocks of :data:`_FILTER_BLOCK` rows: each element's operations are those
+    of the whole-array formulas, the maxima the largest of the blocks' maxima."""
     v = ps.values
     o = v[0]
     eta = 2.0 ** -1074
@@ -300,19 +302,31 @@ def _float_candidates(ps: PointSet, C, An):
     dc = max(float_up(abs(Fraction(c[j]) - (C[j] - Fraction(float(o[j]))))) for j in range(3))
     ah = [float(t) for t in An]
     da = max(float_up(abs(Fraction(ah[k]) - An[k])) for k in range(3))
+    n = v.shape[0]
+    sh = np.empty(n)
+    tmax, xmax, cmax = [], [], []
     with np.errstate(over="ignore", invalid="ignore"):
-        X, Em, Xm = [], 0.0, 0.0
+        # in blocks of rows that stay in cache: the same operations on each element, the
+        # maxima of the blocks' maxima (numpy.max keeps a NaN, as the whole-array max did)
+        for s in range(0, n, _FILTER_BLOCK):
+            blk = v[s:s + _FILTER_BLOCK]
+            X = [blk[:, j] - o[j] for j in range(3)]
+            tmax.append([np.abs(t).max() for t in X])
+            X = [X[j] - c[j] for j in range(3)]
+            xmax.append([np.abs(x).max() for x in X])
+            cr = [X[1] * ah[2] - X[2] * ah[1], X[2] * ah[0] - X[0] * ah[2],
+                  X[0] * ah[1] - X[1] * ah[0]]
+            cmax.append([np.abs(q).max() for q in cr])
+            q = sh[s:s + _FILTER_BLOCK]
+            np.multiply(cr[0], cr[0], out=q)
+            q += cr[1] * cr[1]
+            q += cr[2] * cr[2]
+        tmax, xmax, Cm = np.max(tmax, axis=0), np.max(xmax, axis=0), float(np.max(cmax))
+        Em, Xm = 0.0, 0.0
         for j in range(3):
-            t = v[:, j] - o[j]
-            X.append(t - c[j])
-            xm = float(np.abs(X[j]).max())
+            xm = float(xmax[j])
             Xm = max(Xm, xm)
-            Em = max(Em, rep + dc + U / (1 - U) * (float(np.abs(t).max()) + xm))
-        cr = [X[1] * ah[2] - X[2] * ah[1], X[2] * ah[0] - X[0] * ah[2],
-              X[0] * ah[1] - X[1] * ah[0]]
-        Cm = max(float(np.abs(q).max()) for q in cr)
-        sh = cr[0] * cr[0] + cr[1] * cr[1]
-        sh += cr[2] * cr[2]
+            Em = max(Em, rep + dc + U / (1 - U) * (float(tmax[j]) + xm))
         ec = 2 * Em + 2 * (Xm + Em) * da + 2 * U * Xm + U * (1 + 2 * U) * Cm + 2 * eta
         e = 1.01 * (3 * ec * (2 * Cm + ec) + 9 * U * (1 + U) ** 2 * Cm * Cm + 3 * eta) + TINY
         if not (math.isfinite(e) and np.all(np.isfinite(sh))):
@@ -320,6 +334,10 @@ def _float_candidates(ps: PointSet, C, An):
         top = np.flatnonzero(sh >= math.nextafter(float(sh.max()) - 2 * e, -math.inf))
         bot = np.flatnonzero(sh <= math.nextafter(float(sh.min()) + 2 * e, math.inf))
     return top, bot
+
+
+#: rows of one block of the float filter (its temporaries stay in cache)
+_FILTER_BLOCK = 1 << 15
 
 
 def axis_extremes(ps: PointSet, C, A):
