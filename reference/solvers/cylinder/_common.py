@@ -20,8 +20,10 @@ from reference.exact.numbers import float_down, float_up, sqrt_bounds
 from reference.exact.points import PointSet, validate_points
 from reference.verifier.circle import slack_of
 from reference.verifier.cylinder import axis_extremes, MAX_CELL_SUBSET, MAX_CELLS, MAX_LEVEL
-from reference.verifier.cylinder_cells import (cell_angle, cell_angle_of, cell_corners,
-                                               integer_frame, stereo_direction)
+from reference.verifier.cylinder_cells import cell_angle, cell_corners, stereo_direction
+# the cells' direction geometry (also imported from here by the MI and cone solvers)
+from reference.solvers.cylinder._geometry import (_cell_geometry, _chart, _disc_holds,  # noqa: F401
+                                                  _holds, _sharp_hopeless, _stereo)
 from reference.solvers.cylinder._exchange import _exchange_subset, _zone_2d
 from reference.solvers.cylinder._select import _extreme_order, _largest
 from reference.solvers.cylinder.lp_cells import propose, propose_sharp
@@ -319,52 +321,6 @@ def root_bounds(q):
     return float_down(lo), float_up(hi)
 
 
-def _chart(u):
-    """Face and chart coordinates of the line of unit ``u``."""
-    f = int(np.argmax(np.abs(u)))
-    w = u / u[f]
-    return f, [float(w[k]) for k in range(3) if k != f]
-
-
-def _stereo(u):
-    u = np.asarray(u, float)
-    u = u / np.linalg.norm(u)
-    if u[2] < 0:
-        u = -u
-    return float(u[0] / (1 + u[2])), float(u[1] / (1 + u[2]))
-
-
-def _holds(f, k, i, j, star):
-    """Does the cell's square hold the chart point ``star``?"""
-    side = 2.0 / (1 << k)
-    s_lo, t_lo = -1 + i * side, -1 + j * side
-    fs, (ss, ts) = star
-    return fs == f and s_lo <= ss <= s_lo + side and t_lo <= ts <= t_lo + side
-
-
-def _disc_holds(u, sin_d, star) -> bool:
-    """Is the line of unit ``star`` (the claimed direction) within the cell's angular
-    radius (sine ``sin_d``) of the cell's direction ``u``?  A first-order bound holds for
-    every axis within that angle of ``u`` (the verifier's rotation argument), the claimed
-    axis among them, so it is at most the claimed width, and it loses the displacement
-    ``2 max e_i ~ L sin_d`` where the claimed width is the least: such a cell closes only
-    with an LP or sharp part, whose loss is second order (floats: a test that decides
-    where the branch and bound spends its work, not a bound)."""
-    return math.acos(min(abs(float(u @ star)), 1.0)) < math.asin(min(sin_d, 1.0))
-
-
-def _cell_direction(f, k, i, j, star):
-    side = 2.0 / (1 << k)
-    s_lo, t_lo = -1 + i * side, -1 + j * side
-    fs, (ss, ts) = star
-    if _holds(f, k, i, j, star):
-        v = [ss, ts]
-    else:
-        v = [s_lo + side / 2, t_lo + side / 2]
-    v.insert(f, 1.0)
-    return _stereo(v)
-
-
 def near_extremes(v, o, a, method: str, k: int = 4, d=None):
     """The points near the extremes about the found axis (within 5 % of the spread): the
     contacts a cell at the optimal direction needs in its subset (``d``: the distances
@@ -432,15 +388,6 @@ def _estimate(v, sub, u, o, sin_d, method, value=None):
     return best - eps
 
 
-def _cell_geometry(f, k, i, j, star):
-    """The cell's direction (stereographic floats) and the sine of its angular radius."""
-    X, Y = _cell_direction(f, k, i, j, star)
-    ang = cell_angle_of(f, k, i, j, Fraction(X), Fraction(Y))
-    U, _, _, q = integer_frame(Fraction(X), Fraction(Y))   # u = U / q (int / int rounds once)
-    sin_d = math.inf if ang is None else float(ang[0]) * (1 + 1e-9)
-    return X, Y, np.array([t / q for t in U]), sin_d
-
-
 def _cell_subset(v, pool, glob, u, method, k, centred=None):
     u, e1, e2 = frame(u)
     c = v[pool] - v[pool].mean(axis=0) if centred is None else centred
@@ -498,6 +445,7 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
     u_star = stereo_direction(Fraction(X_star), Fraction(Y_star))
     uf_star = np.array([float(t) for t in u_star])
     sharp_fail = [math.inf]
+    sharp_miss = []   # (angle, first box's shortfall) of the failed sharp proposals
 
     def evaluate(f, k, i, j):
         X, Y, u, sin_d = _cell_geometry(f, k, i, j, star)
@@ -546,12 +494,15 @@ def branch_and_bound(ps: PointSet, C, a, upper: float, glob, method: str, *,
         near_star = math.acos(min(abs(float(u @ uf_star)), 1.0)) < math.asin(
             min(sin_d, 1.0)) + 2 * reach  # in floats first: the exact angle costs more
         ang = cell_angle(u_star, cell_corners(f, k, i, j)) if near_star else None
-        if ang is not None and float(ang[0]) < reach:
+        if ang is not None and float(ang[0]) < reach and not _sharp_hopeless(
+                sharp_miss, float(ang[0])):
+            trace = []
             got = propose_sharp(ps, [f, k, i, j, X_star, Y_star, lp_sub], C, method, target,
-                                slack, r_max)
+                                slack, r_max, trace)
             if got is not None and got[0] >= target:
                 return got
             sharp_fail[0] = min(sharp_fail[0], float(ang[0]))
+            sharp_miss.extend((float(ang[0]), m) for m in trace)
             if got is not None and got[0] > lb:
                 lb, cell = got
         # an LP cell holding the claimed direction is worth at most about the claim, so

@@ -10,6 +10,7 @@ gives a larger bound, a smaller one verifies faster.  The branch and bound that 
 
 from __future__ import annotations
 
+from functools import lru_cache
 from itertools import combinations
 import math
 
@@ -36,12 +37,8 @@ def _zone_2d(Q):
     >>> round(w, 12)
     0.01
     """
-    from reference.verifier.circle_geometry import mzc_candidate_ids
-    tri, p2 = mzc_candidate_ids(len(Q))
+    tri, p2, rows, ii, jj = _zone_rows(len(Q))
     x, y = Q[:, 0], Q[:, 1]
-    # every candidate is the crossing of two bisectors, (i, j) and (k, l), solved relative
-    # to point i: a triple (a, b, c) is (a, b) and (a, c)
-    rows = np.concatenate([tri[:, [0, 1, 0, 2]], p2]) if len(tri) else np.asarray(p2)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         cxs = cys = None
         if len(rows):
@@ -67,7 +64,6 @@ def _zone_2d(Q):
                 ranked = [(float(w[k]), tuple(int(t) for t in ids))]
         # the strip at infinity: the thinnest strip has a side through two points, so the
         # least over pairs of the spread of the points along the pair's normal
-        ii, jj = np.triu_indices(len(Q), 1)
         edge = Q[jj] - Q[ii]
         normal = np.column_stack([-edge[:, 1], edge[:, 0]]) / np.hypot(edge[:, 0], edge[:, 1])[:, None]
         sw = np.ptp(normal @ (Q - Q.mean(axis=0)).T, axis=1)
@@ -75,6 +71,21 @@ def _zone_2d(Q):
     j = int(np.argmin(sw)) if sw.size else -1
     strip = (float(sw[j]), (int(ii[j]), int(jj[j]))) if j >= 0 else (math.inf, None)
     return ranked, strip
+
+
+@lru_cache(maxsize=64)
+def _zone_rows(s: int):
+    """The index arrays :func:`_zone_2d` uses on ``s`` points: the triples and 2-2
+    configurations (:func:`reference.verifier.circle_geometry.mzc_candidate_ids`), every
+    candidate as the crossing of two bisectors ``(i, j)`` and ``(k, l)`` solved relative to
+    point ``i`` (a triple ``(a, b, c)`` is ``(a, b)`` and ``(a, c)``), and the pairs."""
+    from reference.verifier.circle_geometry import mzc_candidate_ids
+    tri, p2 = mzc_candidate_ids(s)
+    rows = np.concatenate([tri[:, [0, 1, 0, 2]], p2]) if len(tri) else np.asarray(p2)
+    ii, jj = np.triu_indices(s, 1)
+    for a in (rows, ii, jj):
+        a.setflags(write=False)   # cached: shared by every call
+    return tri, p2, rows, ii, jj
 
 
 def _centre_of(Q, ids):

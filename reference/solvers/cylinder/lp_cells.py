@@ -143,6 +143,12 @@ def propose(ps, cell, C, method: str, target: float, slack: float, hb: float):
         if r is None:
             return None
         cbar = cbar + r[1]
+        # the curvature test below, on the first box's margin with a factor 4 to spare (the
+        # smaller boxes move the margin by far less: the same three digits on the bench),
+        # ends a hopeless cell after one LP instead of three
+        if box == hb and not float(np.hypot(*(A3[:, :2] - cbar).T).max()) * T * T / 2 < (
+                4 * max(r[0] - target, slack) / 6):
+            return None
     r = _solve(A3, cbar, hb * 1e-6, T, mc)
     if r is None:
         return None
@@ -283,11 +289,14 @@ def _sharp_weights(A3, h, T, mc, tol):
     return value0 + min(margin, 0.0), duals
 
 
-def propose_sharp(ps, cell, C, method: str, target: float, slack: float, R: float):
+def propose_sharp(ps, cell, C, method: str, target: float, slack: float, R: float,
+                  trace=None):
     """A cell expanded at the claimed axis (``cell``'s ``X, Y`` the claimed direction's,
     the LP part's centre the claimed axis point) with a sharp part
     (:func:`reference.verifier.cylinder_lp.sharp_lower`) and its exact bound, or ``None``
     when no box size closes it.  ``R``: the claimed radius (sets the box sizes tried).
+    ``trace``, a list if given, receives the first box's shortfall ``target - estimate``
+    (``inf`` without weights) when that box fails.
 
     Examples
     --------
@@ -324,6 +333,8 @@ def propose_sharp(ps, cell, C, method: str, target: float, slack: float, R: floa
         sw = _sharp_weights(A3, h, T, mc, slack / 8)
         if sw is None or sw[0] < target:
             miss = math.inf if sw is None else target - sw[0]
+            if trace is not None and not seen - {-4}:
+                trace.append(miss)
             if short is not None and miss > short / 20:
                 break
             short = miss
