@@ -603,11 +603,12 @@ def test_mi_genuine_balls_certified_only_when_maximal(k, seed, optimum):
 
 
 def test_mi_on_many_hull_points_is_refused_not_exhausted():
-    # 8,000 points on a sphere are all on the hull (~16,000 facets): the hull check would
-    # exceed the verifier's facet-point budget, so the solver refuses with the reason
-    # (it once tried to allocate a (tetrahedra x facets) matrix: 19 GiB at 20,000 points)
+    # 40,000 points on a sphere are all on the hull (~80,000 facets): the hull check would
+    # exceed the verifier's facet-point budget (2e9 tests), so the solver refuses with the
+    # reason (it once tried to allocate a (tetrahedra x facets) matrix: 19 GiB at 20,000
+    # points; 8,000 points were refused before the compiled facet scan, tests/test_sphere_hull.py)
     rng = np.random.default_rng(5)
-    d = rng.standard_normal((8000, 3))
+    d = rng.standard_normal((40_000, 3))
     P = 10 * d / np.linalg.norm(d, axis=1)[:, None]
     with pytest.raises(InvalidInputError, match="facet-point tests"):
         reference.maximum_inscribed_sphere(P)

@@ -312,3 +312,75 @@ def fan_rest(v, hx, hy, hid, ph, tbl, ox, oy, rx, ry, ex, ey, b1, b2, b3):
         wk[r] = k
         r += 1
     return rest[:r].copy(), wk[:r].copy()
+
+
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _orient_filter(x, y, z, t, ox, oy, oz, r0, r1, r2, w0, w1, w2, Mf, e2, t3, e3, tiny, o3):
+    """``(det, err)`` of row ``t`` against one facet (:func:`facet_scan`); the maxima as
+    selects (a ``max`` call kept the loop from vectorising)."""
+    c0 = x[t] - ox
+    c1 = y[t] - oy
+    c2 = z[t] - oz
+    det = (c0 * r0 + c1 * r1) + c2 * r2
+    a0, a1, a2 = abs(c0), abs(c1), abs(c2)
+    perm = (a0 * w0 + a1 * w1) + a2 * w2
+    m = a0 if a0 > a1 else a1
+    m = (m if m > a2 else a2) + e2
+    mm = Mf if Mf > m else m
+    return det, 1.01 * (o3 * perm + 6 * (t3 * mm * mm + t3 * e2 * mm + e3)) + tiny
+
+
+@_jit
+def facet_scan(x, y, z, tris, P0, cr, w, M, e2, tiny, o3, cap):
+    """The float filter of :func:`reference.verifier.sphere_hull.facet_scan` over every
+    facet and point (coordinates as three contiguous columns ``x, y, z``): ``(of, ot,
+    has_neg, und_f, und_t, n_open)``: the first pair proved outside (``of = -1`` if none;
+    the scan stops there), whether each facet has a point proved inside, the pairs left
+    open (a facet's own vertices excluded: exactly on its plane, so never proved either
+    way) and their count (the scan stops when it exceeds ``cap``).  Per pair the
+    operations of :func:`reference.verifier.sphere_hull.orient_error`: ``c = fl(x - p_i)``,
+    ``det = (c_0 cr_0 + c_1 cr_1) + c_2 cr_2``, ``perm = (|c_0| w_0 + |c_1| w_1) + |c_2|
+    w_2``, ``mm = max(M + e2, max|c| + e2)``.  A first loop over the points only counts
+    (no branch: it vectorises, 1.4 ns a pair); a facet with a point outside or open
+    points besides its vertices is scanned again to name them."""
+    n = x.shape[0]
+    F = tris.shape[0]
+    has_neg = np.zeros(F, np.bool_)
+    und_f = np.empty(cap + 1, np.intp)
+    und_t = np.empty(cap + 1, np.intp)
+    k = 0
+    t3 = 3 * e2
+    e3 = e2 * e2 * e2
+    for f in range(F):
+        ox, oy, oz = P0[f, 0], P0[f, 1], P0[f, 2]
+        r0, r1, r2 = cr[f, 0], cr[f, 1], cr[f, 2]
+        w0, w1, w2 = w[f, 0], w[f, 1], w[f, 2]
+        Mf = M[f] + e2
+        i0, i1, i2 = tris[f, 0], tris[f, 1], tris[f, 2]
+        n_out = 0
+        n_neg = 0
+        for t in range(n):
+            det, err = _orient_filter(x, y, z, t, ox, oy, oz, r0, r1, r2, w0, w1, w2, Mf,
+                                      e2, t3, e3, tiny, o3)
+            n_out += det > err
+            n_neg += det < -err
+        has_neg[f] = n_neg > 0
+        own = 1 + (i1 != i0) + (i2 != i0 and i2 != i1)
+        if n_out == 0 and n - n_neg == own:
+            continue  # only the vertices open: nothing to name
+        for t in range(n):
+            det, err = _orient_filter(x, y, z, t, ox, oy, oz, r0, r1, r2, w0, w1, w2, Mf,
+                                      e2, t3, e3, tiny, o3)
+            if det > err:
+                return f, t, has_neg, und_f[:k].copy(), und_t[:k].copy(), k
+            if det < -err or t == i0 or t == i1 or t == i2:
+                continue
+            if k <= cap:
+                und_f[k] = f
+                und_t[k] = t
+            k += 1
+            if k > cap:
+                return -1, -1, has_neg, und_f[:0].copy(), und_t[:0].copy(), k
+    return -1, -1, has_neg, und_f[:k].copy(), und_t[:k].copy(), k

@@ -42,12 +42,12 @@ from reference.verifier.circle import (check_indices, claimed_width, distinct_in
 from reference.verifier.flat_geometry import lower_bound_check
 from reference.verifier.sphere_geometry import (boundary_candidates, candidate_centres3,
                                                 centre_distance_upper, exact_candidate3,
-                                                exact_d2, exact_in_hull3,
-                                                exact_width_lower3, extent3, extremes3,
-                                                hull_problem, mz_candidate_count,
+                                                exact_d2, exact_width_lower3, extent3,
+                                                extremes3, mz_candidate_count,
                                                 mz_candidate_rows, nearest_upper3,
                                                 smallest_ball_sq, subset_intervals3,
                                                 width_lower3)
+from reference.verifier.sphere_hull import exact_in_hull3, hull_problem
 
 
 #: largest essential subset the MZ verifier enumerates (``O(s^5)`` candidates)

@@ -22,22 +22,25 @@ from reference.solvers.sphere.common import algebraic_centre, raise_if_coplanar,
 from reference.verifier.certificate import Certificate, Verdict, verify
 from reference.verifier.circle import distinct_indices, slack_of
 from reference.verifier.sphere import MAX_MI_SUBSET
-from reference.verifier.sphere_geometry import (MAX_HULL_WORK, exact_candidate3, extent3,
-                                                extremes3)
+from reference.verifier.sphere_geometry import exact_candidate3, extent3, extremes3
+from reference.verifier.sphere_hull import MAX_HULL_WORK
 
 
 def _hull(q):
     from scipy.spatial import ConvexHull
     h = ConvexHull(q)
-    tris = []
-    for (i, j, k), eq in zip(h.simplices, h.equations):
-        if np.cross(q[j] - q[i], q[k] - q[i]) @ eq[:3] < 0:
-            j, k = k, j
-        tris.append([int(i), int(j), int(k)])
-    return tris, h.equations
+    t = h.simplices.astype(np.intp)
+    nrm = np.cross(q[t[:, 1]] - q[t[:, 0]], q[t[:, 2]] - q[t[:, 0]])
+    flip = np.einsum("ij,ij->i", nrm, h.equations[:, :3]) < 0  # orient outward
+    t[flip] = t[flip][:, [0, 2, 1]]
+    return t.tolist(), h.equations
 
 
 def _delaunay_start(q, eqs):
+    """The four points of the largest Delaunay circumsphere centred inside the hull
+    (``eqs``: its facets' outward planes), or ``None``: the circumcentres by decreasing
+    radius, tested against every facet a chunk at a time (rows x facets <= 4e6) until one
+    is inside."""
     from scipy.spatial import Delaunay
     t = Delaunay(q).simplices
     a = q[t[:, 0]]
@@ -47,27 +50,34 @@ def _delaunay_start(q, eqs):
     x = np.full((len(t), 3), np.nan)
     x[ok] = np.linalg.solve(M[ok], rhs[ok][..., None])[..., 0]
     c = a + x
-    inside = np.zeros(len(t), dtype=bool)
-    step = max(1, 4_000_000 // max(len(eqs), 1))  # bounded scratch: rows x facets <= 4e6
-    for i in range(0, len(t), step):
-        inside[i:i + step] = np.all(c[i:i + step] @ eqs[:, :3].T + eqs[:, 3] < -1e-9, axis=1)
-    inside &= ok
-    if not np.any(inside):
-        return None
-    rad = np.where(inside, (x ** 2).sum(axis=1), -np.inf)
-    return [int(i) for i in t[int(np.argmax(rad))]]
+    order = np.flatnonzero(ok)
+    order = order[np.argsort(-(x[order] ** 2).sum(axis=1), kind="stable")]
+    chunk = max(16, 4_000_000 // max(len(eqs), 1))
+    for i in range(0, len(order), chunk):
+        ids = order[i:i + chunk]
+        inside = np.all(c[ids] @ eqs[:, :3].T + eqs[:, 3] < -1e-9, axis=1)
+        if np.any(inside):
+            return [int(k) for k in t[ids[int(np.argmax(inside))]]]
+    return None
 
 
 def _cover(v, tris, sub, r):
-    """Add a vertex of every hull triangle not inside one ball ``B(s, r)`` of ``sub``."""
+    """Add a vertex of every hull triangle not inside one ball ``B(s, r)`` of ``sub``
+    (in order: a vertex added covers the later triangles it can; the triangles the first
+    ``sub`` covers are found at once)."""
     sub = list(sub)
     r2 = r * r * (1 - 1e-9)
-    for tri in tris:
+    T = np.asarray(tris, dtype=np.intp).reshape(-1, 3)
+    near = ((v[:, None, :] - v[sub][None, :, :]) ** 2).sum(axis=2) <= r2 if len(T) else None
+    open_ = [] if near is None else np.flatnonzero(
+        ~np.any(near[T[:, 0]] & near[T[:, 1]] & near[T[:, 2]], axis=1))
+    for f in open_:
+        tri = T[f]
         P = v[tri]
         S = v[sub]
         d2 = ((P[:, None, :] - S[None, :, :]) ** 2).sum(axis=2)
         if not np.any(np.all(d2 <= r2, axis=0)):
-            sub.append(tri[0])
+            sub.append(int(tri[0]))
     return sub
 
 

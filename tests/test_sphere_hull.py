@@ -1,0 +1,184 @@
+"""The exact convex hull check of the maximum inscribed sphere (reference/verifier/sphere_hull.py).
+
+The compiled facet scan and the numpy blocks must reach the same decisions (they compute the
+same float filter; whatever it leaves open is decided in rationals), on valid hulls, forged
+ones, data with many points on a facet's plane and decimal data; ``exact_in_hull3``'s float
+filter must agree with the all-rational test; and the maximum inscribed sphere of a few
+thousand points (refused before the compiled scan: more than 5e7 facet-point tests) is
+certified and equals the largest empty ball at a Voronoi vertex (scipy, floats).
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from scipy.spatial import ConvexHull, Voronoi, cKDTree
+
+import reference
+from reference.exact.points import PointSet
+from reference.verifier import sphere_hull
+from reference.verifier.sphere_geometry import _sub3
+from reference.verifier.sphere_hull import _det3, exact_in_hull3, facet_scan, hull_problem
+
+pytest.importorskip("numba")
+
+
+def _shell(n, seed, r=10.0):
+    rng = np.random.default_rng(seed)
+    d = rng.standard_normal((n, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    return np.array([5.0, -3.0, 2.0]) + (r + rng.normal(0, 1e-3, n))[:, None] * d
+
+
+def _outward(v):
+    """The hull's triangles, oriented outward (what the MI solver lists)."""
+    h = ConvexHull(v)
+    t = h.simplices.astype(np.intp)
+    nrm = np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]])
+    flip = np.einsum("ij,ij->i", nrm, h.equations[:, :3]) < 0
+    t[flip] = t[flip][:, [0, 2, 1]]
+    return t
+
+
+def _dome(n_cap, n_disk, seed):
+    """A half shell on a flat disk: every disk point lies on the planes of the disk's facets
+    (their orientations are exactly 0, left open by the filter)."""
+    rng = np.random.default_rng(seed)
+    d = rng.standard_normal((n_cap, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    d[:, 2] = np.abs(d[:, 2]) + 1e-3
+    a, rr = rng.uniform(0, 2 * np.pi, n_disk), np.sqrt(rng.uniform(0, 0.98, n_disk))
+    disk = np.column_stack([rr * np.cos(a), rr * np.sin(a), np.zeros(n_disk)])
+    return np.vstack([d, disk]) * 8.0
+
+
+def _both_paths(ps, tris, monkeypatch):
+    fast = facet_scan(ps, tris)
+    monkeypatch.setattr(sphere_hull, "_JIT_WORK", 1 << 62)
+    slow = facet_scan(ps, tris)
+    monkeypatch.undo()
+    return fast, slow
+
+
+def _brute_scan(ps, tris):
+    """Every sign in rationals."""
+    out, inside = None, []
+    for f, (i, j, k) in enumerate(tris.tolist()):
+        P0 = ps.exact(i)
+        A, B = _sub3(ps.exact(j), P0), _sub3(ps.exact(k), P0)
+        d = [_det3(A, B, _sub3(ps.exact(t), P0)) for t in range(ps.n)]
+        if out is None and any(x > 0 for x in d):
+            out = (f, next(t for t, x in enumerate(d) if x > 0))
+        inside.append(any(x < 0 for x in d))
+    return out, np.array(inside)
+
+
+def test_compiled_scan_matches_numpy_on_a_valid_hull(monkeypatch):
+    v = _shell(3000, 0)
+    ps, tris = PointSet(v), _outward(v)
+    assert ps.n * len(tris) >= sphere_hull._JIT_WORK  # the compiled loop runs
+    fast, slow = _both_paths(ps, tris, monkeypatch)
+    assert fast[0] is None and slow[0] is None
+    assert fast[1].all() and np.array_equal(fast[1], slow[1])
+    assert hull_problem(ps, tris) is None
+
+
+def test_forged_hulls_are_named_the_same_way(monkeypatch):
+    v = _shell(3000, 1)
+    ps, tris = PointSet(v), _outward(v)
+    flipped = tris.copy()
+    flipped[7] = flipped[7][[0, 2, 1]]
+    fast, slow = _both_paths(ps, flipped, monkeypatch)
+    assert fast[0] == slow[0] and fast[0][0] == 7
+    assert "not shared by exactly two facets" in hull_problem(ps, flipped)  # edges first
+    # the hull of all points but one, listed for all: that point is outside some facet
+    far = int(np.argmax(np.linalg.norm(v - v.mean(axis=0), axis=1)))
+    rest = np.delete(np.arange(ps.n), far)
+    partial = rest[_outward(v[rest])]
+    fast, slow = _both_paths(ps, partial, monkeypatch)
+    assert fast[0] == slow[0] and fast[0][1] == far
+    assert f"point {far} lies outside hull facet" in hull_problem(ps, partial)
+
+
+def test_points_on_a_facet_plane_are_decided_in_rationals(monkeypatch):
+    v = _dome(2000, 1000, 2)
+    ps, tris = PointSet(v), _outward(v)
+    assert ps.n * len(tris) >= sphere_hull._JIT_WORK
+    fast, slow = _both_paths(ps, tris, monkeypatch)
+    assert fast[0] is None and slow[0] is None and fast[1].all() and slow[1].all()
+    assert hull_problem(ps, tris) is None
+    # the disk points sit exactly on the disk facets' plane: nudging one below it by one
+    # ulp puts it outside those facets, and both paths find it
+    w = v.copy()
+    i = 2000 + int(np.argmin(np.abs(v[2000:, 0]) + np.abs(v[2000:, 1])))
+    w[i, 2] = -np.nextafter(0.0, 1.0)
+    ps2 = PointSet(w)
+    fast, slow = _both_paths(ps2, tris, monkeypatch)
+    assert fast[0] is not None and fast[0] == slow[0] and fast[0][1] == i
+
+
+def test_small_hulls_against_all_rational_signs():
+    rng = np.random.default_rng(3)
+    for trial in range(6):
+        v = np.round(rng.normal(size=(30, 3)) * 4) / 4  # a coarse grid: many ties
+        v = np.unique(v, axis=0)
+        ps, tris = PointSet(v), _outward(v)
+        want = _brute_scan(ps, tris)
+        got = facet_scan(ps, tris)
+        assert got[0] == want[0] and np.array_equal(got[1], want[1]), trial
+        bad = tris.copy()
+        bad[trial] = bad[trial][[1, 0, 2]]
+        want = _brute_scan(ps, bad)
+        got = facet_scan(ps, bad)
+        assert got[0] == want[0] is not None, trial  # (the scan stops at the first one)
+
+
+def test_decimal_points_carry_their_representation_error(monkeypatch):
+    v = _shell(150, 4)
+    text = tuple(tuple(f"{x:.6f}" for x in row) for row in v)
+    ps = PointSet(np.array([[float(x) for x in row] for row in text]), text)
+    tris = _outward(ps.values)
+    assert ps.representation_error() > 0
+    monkeypatch.setattr(sphere_hull, "_JIT_WORK", 0)  # the compiled loop on a small set
+    fast = facet_scan(ps, tris)
+    monkeypatch.undo()
+    assert fast[0] == _brute_scan(ps, tris)[0] is None and fast[1].all()
+
+
+def test_exact_in_hull_filter_agrees_with_rationals():
+    v = _shell(300, 5)
+    ps, tris = PointSet(v), _outward(v)
+    rng = np.random.default_rng(6)
+
+    def brute(X):
+        for i, j, k in tris.tolist():
+            p0 = ps.exact(i)
+            if _det3(_sub3(ps.exact(j), p0), _sub3(ps.exact(k), p0), _sub3(X, p0)) > 0:
+                return False
+        return True
+
+    # points near the surface (just in and just out), the centre, and hull vertices
+    c = v.mean(axis=0)
+    for t in list(rng.integers(0, ps.n, 12)):
+        for s in (Fraction(1) - Fraction(1, 10**9), Fraction(1), Fraction(1) + Fraction(1, 10**9)):
+            X = tuple(Fraction(a) + s * (Fraction(b) - Fraction(a)) for a, b in zip(c, v[t]))
+            assert exact_in_hull3(ps, tris, X) == brute(X)
+    X = tuple(Fraction(a) for a in c) + ()
+    assert exact_in_hull3(ps, tris, X) and brute(X)
+
+
+def test_mi_sphere_of_6000_points_is_certified_at_the_largest_voronoi_ball():
+    v = _shell(6000, 7)
+    res = reference.maximum_inscribed_sphere(v)
+    assert res.verdict.value == "certified", res.verification.reason
+    assert len(res.certificate.witness["hull"]) * 6000 > 50_000_000  # the former limit
+    # independent: the largest empty ball at a Voronoi vertex inside the hull (floats)
+    vor = Voronoi(v)
+    h = ConvexHull(v)
+    X = vor.vertices[np.all(vor.vertices @ h.equations[:, :3].T + h.equations[:, 3] < 0,
+                            axis=1)]
+    best = float(cKDTree(v).query(X)[0].max())
+    assert res.radius == pytest.approx(best, rel=1e-12)
+    assert reference.verify(res.certificate, v).verdict.value == "certified"
