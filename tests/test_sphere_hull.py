@@ -182,3 +182,27 @@ def test_mi_sphere_of_6000_points_is_certified_at_the_largest_voronoi_ball():
     best = float(cKDTree(v).query(X)[0].max())
     assert res.radius == pytest.approx(best, rel=1e-12)
     assert reference.verify(res.certificate, v).verdict.value == "certified"
+
+
+def test_a_degenerate_facet_is_refused():
+    # a cube's corners plus the midpoint m of the edge a-b: the hull listed with the two
+    # triangles over a-b split at m and a degenerate triangle (a, m, b) closing the surface
+    # (every edge paired, no point outside any plane: the degenerate plane is 0 for all)
+    cube = np.array([[x, y, z] for x in (0.0, 2.0) for y in (0.0, 2.0) for z in (0.0, 2.0)])
+    v = np.vstack([cube, [[1.0, 0.0, 0.0]]])  # m = 8, on the edge from 0 to 4
+    tris = _outward(cube)
+    a, b, m = 0, 4, 8
+    keep, split = [], []
+    for t in tris.tolist():
+        for r in range(3):
+            i, j, k = t[r], t[(r + 1) % 3], t[(r + 2) % 3]
+            if (i, j) == (b, a):
+                split = [[b, m, k], [m, a, k]]
+                break
+        else:
+            keep.append(t)
+    forged = np.array(keep + split + [[a, m, b]])
+    assert len(split) == 2
+    why = hull_problem(PointSet(v), forged)
+    assert why == f"hull facet {(a, m, b)} is degenerate (collinear points)"
+    # (the former check compared a list with a tuple and never fired: this hull passed)
