@@ -25,6 +25,7 @@ from reference.verifier.cylinder_cells import cell_angle, cell_corners, stereo_d
 from reference.solvers.cylinder._geometry import (_cell_geometry, _chart, _disc_holds,  # noqa: F401
                                                   _holds, _sharp_hopeless, _stereo)
 from reference.solvers.cylinder._exchange import _exchange_subset, _zone_2d
+from reference.solvers.cylinder._highs import lp_min
 from reference.solvers.cylinder._select import _extreme_order, _largest
 from reference.solvers.cylinder.lp_cells import propose, propose_sharp
 
@@ -167,7 +168,6 @@ def slp(v, o, a, method: str, iters: int = 60, active: int = 400, tol: float = 1
     step lies inside half the region and its model value is not below the current value
     by more than ``stall`` times it (the linear model has no descent there: a stationary
     point of the sampled zone; floats, a start for the polish, never a claim)."""
-    from scipy.optimize import linprog
     d, z = distances(v, o, a)
     val = float(d.max() - (d.min() if method == "MZ" else 0.0))
     ext = float(np.ptp(v, axis=0).max())
@@ -201,11 +201,10 @@ def slp(v, o, a, method: str, iters: int = 60, active: int = 400, tol: float = 1
             extra = [(None, None)]
         bounds = [(-trust, trust)] * 2 + [(-trust / zs, trust / zs)] * 2 + extra
         # no presolve: nothing to remove from a dense 6-column LP, and a third of its time
-        res = linprog(cost, A_ub=A, b_ub=b, bounds=bounds, method="highs",
-                      options={"presolve": False})
-        if res.status != 0:
+        s = lp_min(cost, A, b, [-math.inf if t[0] is None else t[0] for t in bounds],
+                   [math.inf if t[1] is None else t[1] for t in bounds])
+        if s is None:
             break
-        s = res.x
         o2 = o + s[0] * e1 + s[1] * e2
         a2 = a + s[2] * e1 + s[3] * e2
         a2 = a2 / np.linalg.norm(a2)

@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from reference.exact.numbers import float_up
+from reference.solvers.cylinder._highs import lp_min
 from reference.verifier.cylinder_cells import cell_coordinates
 from reference.verifier.cylinder_lp import FACES, lp_cell_lower, MAX_TILT, read_lp
 
@@ -34,7 +35,6 @@ def _model(A3, cbar, T):
 def _solve(A3, cbar, h, T, mc, fix=None):
     """The linear model's minimum over the box (``fix = (k, sigma)``: on that face), with
     polished weights: ``(value, delta, tau, y, z)`` in floats, or ``None``."""
-    from scipy.optimize import linprog
     L0, Lg, V0, Vg = _model(A3, cbar, T)
     n = len(L0)
     R0 = float(np.mean(V0))
@@ -53,15 +53,15 @@ def _solve(A3, cbar, h, T, mc, fix=None):
     bounds = [(-1, 1)] * 4 + [(None, None)] * (1 if mc else 2)
     if fix is not None:
         bounds[fix[0]] = (fix[1], fix[1])
-    try:
-        res = linprog(cost, A_ub=Aub, b_ub=bub, bounds=bounds, method="highs")
-    except ValueError:
+    # linprog(method="highs")'s solution and marginals, HiGHS called directly (_highs)
+    got = lp_min(cost, Aub, bub, [-math.inf if t[0] is None else t[0] for t in bounds],
+                 [math.inf if t[1] is None else t[1] for t in bounds], presolve=True,
+                 duals=True)
+    if got is None:
         return None
-    if res.status != 0:
-        return None
-    marg = -np.asarray(res.ineqlin.marginals)
+    x, marg = got[0], -got[1]
     y, z = np.maximum(marg[:n], 0), (np.maximum(marg[n:], 0) if not mc else np.zeros(0))
-    xi = res.x[:4]
+    xi = x[:4]
     # polish: on the support, the weights solving sum y = sum z = 1 and a zero gradient in
     # every coordinate not at a bound
     free = [k for k in range(4) if abs(xi[k]) < 1 - 1e-9 and not (fix and fix[0] == k)]
@@ -81,7 +81,7 @@ def _solve(A3, cbar, h, T, mc, fix=None):
         y2, z2 = np.zeros(n), np.zeros(z.size)
         y2[sy], z2[sz] = sol[:sy.size], sol[sy.size:]
         y, z = y2, z2
-    val = float(res.x[4] + R0) if mc else float(res.x[4] - res.x[5])
+    val = float(x[4] + R0) if mc else float(x[4] - x[5])
     return val, xi[:2] * h, xi[2:] * T, y, z
 
 
