@@ -206,3 +206,68 @@ def test_a_degenerate_facet_is_refused():
     why = hull_problem(PointSet(v), forged)
     assert why == f"hull facet {(a, m, b)} is degenerate (collinear points)"
     # (the former check compared a list with a tuple and never fired: this hull passed)
+
+
+# --------------------------------------------------------------- hostile scales (hypothesis)
+
+from unittest import mock  # noqa: E402
+
+from hypothesis import given, strategies as st  # noqa: E402
+
+_SCALES = (2.0 ** -480, 1e-140, 1.0, 3e7, 1e140)  # the supported range is 1e-150 .. 1e150
+
+
+@st.composite
+def _hull_data(draw):
+    """8-14 points: a scale across the float range, a large offset (most of the digits in
+    the offset, little left for the shape), small integers or floats, repeated coordinates
+    (points on one facet's plane), and a sign."""
+    scale = draw(st.sampled_from(_SCALES))
+    n = draw(st.integers(8, 14))
+    ints = draw(st.booleans())
+    elem = st.integers(-6, 6).map(float) if ints else st.floats(-6, 6, allow_nan=False)
+    P = np.array(draw(st.lists(st.tuples(elem, elem, elem), min_size=n, max_size=n)))
+    off = draw(st.sampled_from((0.0, 1.0, 1e6, 2.0 ** 40)))
+    sign = draw(st.sampled_from((1.0, -1.0)))
+    return sign * (P + off) * scale
+
+
+def _hull_or_none(v):
+    v = np.unique(v, axis=0)
+    if v.shape[0] < 5 or not np.all(np.isfinite(v)):
+        return None
+    try:
+        return v, _outward(v)
+    except Exception:  # qhull: flat or degenerate input, nothing to check
+        return None
+
+
+@given(_hull_data(), st.integers(0, 10**6))
+def test_filter_decisions_are_the_rational_ones_at_every_scale(v, seed):
+    got = _hull_or_none(v)
+    if got is None:
+        return
+    v, tris = got
+    ps = PointSet(v)
+    rng = np.random.default_rng(seed)
+    bad = tris.copy()
+    f = int(rng.integers(len(bad)))
+    bad[f] = bad[f][[1, 0, 2]]  # one facet turned inside out
+    for T in (tris, bad):
+        want = _brute_scan(ps, T)
+        for jit in (0, 1 << 62):  # the compiled loop and the numpy blocks
+            with mock.patch.object(sphere_hull, "_JIT_WORK", jit):
+                out, inside = facet_scan(ps, T)
+            assert out == want[0]
+            if out is None:
+                assert np.array_equal(inside, want[1])
+    # exact points: hull vertices, and rational points near a facet (in and out)
+    i, j, k = (int(t) for t in tris[f])
+    G = [Fraction(a) for a in v.mean(axis=0)]
+    for eps in (Fraction(-1, 10**12), Fraction(0), Fraction(1, 10**12)):
+        X = tuple((Fraction(v[i][m]) + Fraction(v[j][m]) + Fraction(v[k][m])) / 3
+                  + eps * (Fraction(v[i][m]) - G[m]) for m in range(3))
+        brute = all(_det3(_sub3(ps.exact(int(a)), ps.exact(int(o))),
+                          _sub3(ps.exact(int(b)), ps.exact(int(o))),
+                          _sub3(X, ps.exact(int(o)))) <= 0 for o, a, b in tris.tolist())
+        assert exact_in_hull3(ps, tris, X) == brute
