@@ -263,3 +263,14 @@ def test_blocked_float_filter_is_the_whole_array_filter(scale, offset):
     assert (got is None) == (want is None) == (scale == 1e300)   # 1e300: squares overflow
     if want is not None:
         assert all(np.array_equal(g, w) for g, w in zip(got, want))
+
+
+def test_batches_of_cells_give_the_same_bounds(certificate_cells, monkeypatch):
+    _, ps, C, cells, target = certificate_cells
+    whole = vcyl.mz_cells_lower_fast(ps, cells, C, target)
+    monkeypatch.setattr(vcyl, "_BATCH_CANDIDATES", 1000)   # a cell or two a batch
+    small = vcyl.mz_cells_lower_fast(ps, cells, C, target)
+    # the same cells settled, the same bounds up to the outward rounding (small arrays
+    # are widened by one nextafter step, large ones arithmetically: both enclose)
+    assert small.keys() == whole.keys()
+    assert all(abs(small[k] - whole[k]) <= 1e-14 * ps.extent() for k in whole)

@@ -233,16 +233,28 @@ def mz_cells_lower_fast(ps: PointSet, cells, o, target: float) -> dict:
         need = float_up(Fraction(target) + lose) if math.isfinite(target) else target
         groups.setdefault(xy.shape[0], []).append((pos, xy, lose, need))
     out = {}
-    for rows in groups.values():
-        A = np.stack([r[1] for r in rows], axis=-1)          # (s, 2, m)
-        X = Interval(A[:, 0]) - Interval(A[:1, 0])          # each cell about its point 0
-        Y = Interval(A[:, 1]) - Interval(A[:1, 1])
-        cand, strip = mzc_interval_lower_many(X, Y)
-        for (pos, _, lose, need), c_lo, s_lo in zip(rows, cand, strip):
-            lower = min(float(c_lo), float(s_lo))
-            if c_lo >= need and math.isfinite(lower):
-                out[pos] = float_down(Fraction(lower) - lose)
+    for s, every in groups.items():
+        per = max(1, _BATCH_CANDIDATES // (math.comb(s, 3) + 3 * math.comb(s, 4)))
+        for first in range(0, len(every), per):
+            rows = every[first:first + per]
+            A = np.stack([r[1] for r in rows], axis=-1)          # (s, 2, m)
+            X = Interval(A[:, 0]) - Interval(A[:1, 0])          # each cell about its point 0
+            Y = Interval(A[:, 1]) - Interval(A[:1, 1])
+            _settle(rows, *mzc_interval_lower_many(X, Y), out)
     return out
+
+
+#: most candidate centres of one batch of cells (each array of them a few megabytes, also
+#: for 1000 cells of 24 points)
+_BATCH_CANDIDATES = 1 << 19
+
+
+def _settle(rows, cand, strip, out):
+    """The cells of ``rows`` whose every candidate reaches their threshold, into ``out``."""
+    for (pos, _, lose, need), c_lo, s_lo in zip(rows, cand, strip):
+        lower = min(float(c_lo), float(s_lo))
+        if c_lo >= need and math.isfinite(lower):
+            out[pos] = float_down(Fraction(lower) - lose)
 
 
 def mc_cell_lower(ps: PointSet, cell, o) -> tuple[float, int]:
