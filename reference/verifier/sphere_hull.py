@@ -71,33 +71,39 @@ def orient_error(perm, mm, E):
     return 1.01 * (_O3_ERR * perm + 6 * (3 * E * mm * mm + 3 * E * E * mm + E ** 3)) + TINY
 
 
-def _scan_numpy(v, tris, e2, cap):
-    """:func:`reference.exact._kernels.facet_scan` in numpy blocks, facet by facet."""
+def _scan_numpy(v, tris, e2, cap, block: int = 1 << 20):
+    """:func:`reference.exact._kernels.facet_scan` in numpy blocks of facets (about
+    ``block`` facet-point pairs each), the same filter: ``(outside, has_neg, und_f,
+    und_t)``, ``outside`` the first pair proved outside in (facet, point) order or
+    ``None``; ``und_f`` is ``None`` when more than ``cap`` pairs are open."""
     P0, cr, w, M = _facet_rows(v, tris)
-    F = tris.shape[0]
+    F, n = tris.shape[0], v.shape[0]
     has_neg = np.zeros(F, dtype=bool)
     und_f, und_t = [], []
     n_open = 0
-    for f in range(F):
-        c = v - P0[f]
+    step = max(1, block // max(n, 1))
+    for f0 in range(0, F, step):
+        sl = slice(f0, min(F, f0 + step))
+        c = v[None, :, :] - P0[sl, None, :]                       # (facets, points, 3)
         with np.errstate(over="ignore", invalid="ignore"):
-            det = c @ cr[f]
-            perm = np.abs(c) @ w[f]
-            mm = np.maximum(M[f] + e2, np.abs(c).max(axis=1) + e2)
+            det = np.einsum("fpk,fk->fp", c, cr[sl])
+            ac = np.abs(c)
+            perm = np.einsum("fpk,fk->fp", ac, w[sl])
+            mm = np.maximum(M[sl, None] + e2, ac.max(axis=2) + e2)
             err = orient_error(perm, mm, e2)
-        own = list(tris[f])
-        det[own], err[own] = 0.0, np.inf  # a vertex of the facet: exactly on its plane
-        up = np.flatnonzero(det > err)
+        own = np.zeros(det.shape, dtype=bool)  # the facets' own vertices: on their planes
+        own[np.arange(det.shape[0])[:, None], tris[sl]] = True
+        pos, neg = (det > err) & ~own, (det < -err) & ~own
+        up = np.argwhere(pos)
         if up.size:
-            return (f, int(up[0])), has_neg, None, None
-        has_neg[f] = bool(np.any(det < -err))
-        op = np.flatnonzero(~(det > err) & ~(det < -err))
-        op = op[~np.isin(op, own)]
-        n_open += op.size
+            return (f0 + int(up[0, 0]), int(up[0, 1])), has_neg, None, None
+        has_neg[sl] = neg.any(axis=1)
+        op = np.argwhere(~pos & ~neg & ~own)
+        n_open += op.shape[0]
         if n_open > cap:
             return None, has_neg, None, None
-        und_f.append(np.full(op.size, f, dtype=np.intp))
-        und_t.append(op)
+        und_f.append(op[:, 0] + f0)
+        und_t.append(op[:, 1])
     cat = (lambda parts: np.concatenate(parts) if parts else np.zeros(0, dtype=np.intp))
     return None, has_neg, cat(und_f), cat(und_t)
 
