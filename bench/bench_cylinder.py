@@ -68,7 +68,7 @@ def main(argv=None):
     for _, func in METHODS:
         func(warm, max_cells=60)
     big = cylinder(1 << 16)  # the compiled kernels' first calls (numba's cache loads)
-    reference.exact.points.PointSet(big)
+    reference.exact.points.PointSet(big).extent()   # (column_ranges: its compiled loop)
     reference.exact.points.validate_points(big, dim=3)
     print(f"clock={args.clock}; ratio = method time / one pass x*n0 + y*n1 + z*n2 (same run)")
     for n in (int(x) for x in args.n):
