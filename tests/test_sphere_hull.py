@@ -212,7 +212,7 @@ def test_a_degenerate_facet_is_refused():
 
 from unittest import mock  # noqa: E402
 
-from hypothesis import given, strategies as st  # noqa: E402
+from hypothesis import example, given, strategies as st  # noqa: E402
 
 _SCALES = (2.0 ** -480, 1e-140, 1.0, 3e7, 1e140)  # the supported range is 1e-150 .. 1e150
 
@@ -243,6 +243,8 @@ def _hull_or_none(v):
 
 
 @given(_hull_data(), st.integers(0, 10**6))
+@example(v=np.array([[0.0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 1.43100337e-138],
+                     [0, 1, 0], [0, 1, 1], [1, 0, 0]]), seed=0)  # found by the fuzz profile
 def test_filter_decisions_are_the_rational_ones_at_every_scale(v, seed):
     got = _hull_or_none(v)
     if got is None:
@@ -258,9 +260,15 @@ def test_filter_decisions_are_the_rational_ones_at_every_scale(v, seed):
         for jit in (0, 1 << 62):  # the compiled loop and the numpy blocks
             with mock.patch.object(sphere_hull, "_JIT_WORK", jit):
                 out, inside = facet_scan(ps, T)
-            assert out == want[0]
+            assert (out is None) == (want[0] is None)
             if out is None:
                 assert np.array_equal(inside, want[1])
+            else:  # a pair the filter proved outside (not always the first one in order:
+                # the float pass stops there before the open pairs are done in rationals)
+                o, a, b = (int(x) for x in T[out[0]])
+                P0 = ps.exact(o)
+                assert _det3(_sub3(ps.exact(a), P0), _sub3(ps.exact(b), P0),
+                             _sub3(ps.exact(out[1]), P0)) > 0
     # exact points: hull vertices, and rational points near a facet (in and out)
     i, j, k = (int(t) for t in tris[f])
     G = [Fraction(a) for a in v.mean(axis=0)]
