@@ -1,20 +1,22 @@
 """The exact convex hull check of the maximum inscribed sphere (reference/verifier/sphere_hull.py).
 
-The compiled facet scan and the numpy blocks must reach the same decisions (they compute the
-same float filter; whatever it leaves open is decided in rationals), on valid hulls, forged
-ones, data with many points on a facet's plane and decimal data; ``exact_in_hull3``'s float
-filter must agree with the all-rational test; and the maximum inscribed sphere of a few
-thousand points (refused before the compiled scan: more than 5e7 facet-point tests) is
+The octree scan, the flat compiled scan and the numpy blocks must reach the same decisions
+(they compute the same float filter, the octree on boxes too; whatever it leaves open is
+decided in rationals), on valid hulls, forged ones, data with many points on a facet's plane
+and decimal data, and as all-rational brute force at every scale (hypothesis);
+``exact_in_hull3``'s float filter must agree with the all-rational test; and the maximum
+inscribed sphere of 20,000 points (refused before: more than 5e7 facet-point tests) is
 certified and equals the largest empty ball at a Voronoi vertex (scipy, floats).
 """
 
 from __future__ import annotations
 
 from fractions import Fraction
+from unittest import mock
 
 import numpy as np
 import pytest
-from scipy.spatial import ConvexHull, Voronoi, cKDTree
+from scipy.spatial import ConvexHull, Delaunay, Voronoi, cKDTree
 
 import reference
 from reference.exact.points import PointSet
@@ -54,11 +56,29 @@ def _dome(n_cap, n_disk, seed):
     return np.vstack([d, disk]) * 8.0
 
 
+def _paths(ps, tris):
+    """facet_scan by the octree, the flat compiled loop and the numpy blocks."""
+    out = []
+    for jit, tree in ((0, 0), (0, 1 << 62), (1 << 62, 1 << 62)):
+        with mock.patch.object(sphere_hull, "_JIT_WORK", jit), \
+                mock.patch.object(sphere_hull, "_TREE_WORK", tree):
+            out.append(facet_scan(ps, tris))
+    return out
+
+
 def _both_paths(ps, tris, monkeypatch):
-    fast = facet_scan(ps, tris)
-    monkeypatch.setattr(sphere_hull, "_JIT_WORK", 1 << 62)
-    slow = facet_scan(ps, tris)
-    monkeypatch.undo()
+    """The octree and the flat loop must agree with the numpy blocks: the same verdict,
+    the same facets proved to have a point inside (when nothing is outside), and an outside
+    pair that is one (the first in order for the flat scans)."""
+    tree, fast, slow = _paths(ps, tris)
+    assert (tree[0] is None) == (slow[0] is None)
+    if tree[0] is None:
+        assert np.array_equal(tree[1], slow[1])
+    else:
+        o, a, b = (int(x) for x in tris[tree[0][0]])
+        P0 = ps.exact(o)
+        assert _det3(_sub3(ps.exact(a), P0), _sub3(ps.exact(b), P0),
+                     _sub3(ps.exact(tree[0][1]), P0)) > 0
     return fast, slow
 
 
@@ -135,16 +155,27 @@ def test_small_hulls_against_all_rational_signs():
         assert got[0] == want[0] is not None, trial  # (the scan stops at the first one)
 
 
-def test_decimal_points_carry_their_representation_error(monkeypatch):
+def test_decimal_points_carry_their_representation_error():
     v = _shell(150, 4)
     text = tuple(tuple(f"{x:.6f}" for x in row) for row in v)
     ps = PointSet(np.array([[float(x) for x in row] for row in text]), text)
     tris = _outward(ps.values)
     assert ps.representation_error() > 0
-    monkeypatch.setattr(sphere_hull, "_JIT_WORK", 0)  # the compiled loop on a small set
-    fast = facet_scan(ps, tris)
-    monkeypatch.undo()
-    assert fast[0] == _brute_scan(ps, tris)[0] is None and fast[1].all()
+    # the compiled loops on a small set: the octree's boxes are widened by the error
+    for out, inside in _paths(ps, tris):
+        assert out is None and inside.all()
+    assert _brute_scan(ps, tris)[0] is None
+    # a point moved just outside a facet's plane is found on its decimal text
+    f = 5
+    i, j, k = tris[f]
+    nrm = np.cross(ps.values[j] - ps.values[i], ps.values[k] - ps.values[i])
+    cen = (ps.values[i] + ps.values[j] + ps.values[k]) / 3 + 1e-4 * nrm / np.linalg.norm(nrm)
+    rows = list(text) + [tuple(f"{x:.6f}" for x in cen)]
+    ps2 = PointSet(np.array([[float(x) for x in r] for r in rows]), tuple(rows))
+    want = _brute_scan(ps2, tris)[0]
+    assert want is not None and want[1] == ps2.n - 1
+    for out, _ in _paths(ps2, tris):
+        assert out is not None and out[1] == ps2.n - 1
 
 
 def test_exact_in_hull_filter_agrees_with_rationals():
@@ -169,16 +200,15 @@ def test_exact_in_hull_filter_agrees_with_rationals():
     assert exact_in_hull3(ps, tris, X) and brute(X)
 
 
-def test_mi_sphere_of_6000_points_is_certified_at_the_largest_voronoi_ball():
-    v = _shell(6000, 7)
+def test_mi_sphere_of_20000_points_is_certified_at_the_largest_voronoi_ball():
+    v = _shell(20_000, 7)
     res = reference.maximum_inscribed_sphere(v)
     assert res.verdict.value == "certified", res.verification.reason
-    assert len(res.certificate.witness["hull"]) * 6000 > 50_000_000  # the former limit
+    # beyond the former limit (5e7 tests), and the octree scan runs
+    assert len(res.certificate.witness["hull"]) * 20_000 > max(5e7, sphere_hull._TREE_WORK)
     # independent: the largest empty ball at a Voronoi vertex inside the hull (floats)
     vor = Voronoi(v)
-    h = ConvexHull(v)
-    X = vor.vertices[np.all(vor.vertices @ h.equations[:, :3].T + h.equations[:, 3] < 0,
-                            axis=1)]
+    X = vor.vertices[Delaunay(v).find_simplex(vor.vertices) >= 0]  # in the hull
     best = float(cKDTree(v).query(X)[0].max())
     assert res.radius == pytest.approx(best, rel=1e-12)
     assert reference.verify(res.certificate, v).verdict.value == "certified"
@@ -210,7 +240,6 @@ def test_a_degenerate_facet_is_refused():
 
 # --------------------------------------------------------------- hostile scales (hypothesis)
 
-from unittest import mock  # noqa: E402
 
 from hypothesis import example, given, strategies as st  # noqa: E402
 
@@ -257,9 +286,7 @@ def test_filter_decisions_are_the_rational_ones_at_every_scale(v, seed):
     bad[f] = bad[f][[1, 0, 2]]  # one facet turned inside out
     for T in (tris, bad):
         want = _brute_scan(ps, T)
-        for jit in (0, 1 << 62):  # the compiled loop and the numpy blocks
-            with mock.patch.object(sphere_hull, "_JIT_WORK", jit):
-                out, inside = facet_scan(ps, T)
+        for out, inside in _paths(ps, T):  # the octree, the compiled loop, numpy
             assert (out is None) == (want[0] is None)
             if out is None:
                 assert np.array_equal(inside, want[1])

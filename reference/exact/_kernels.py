@@ -317,12 +317,12 @@ def fan_rest(v, hx, hy, hid, ph, tbl, ox, oy, rx, ry, ex, ey, b1, b2, b3):
 
 
 @numba.njit(inline="always", **_FLAGS)
-def _orient_filter(x, y, z, t, ox, oy, oz, r0, r1, r2, w0, w1, w2, Mf, e2, t3, e3, tiny, o3):
-    """``(det, err)`` of row ``t`` against one facet (:func:`facet_scan`); the maxima as
-    selects (a ``max`` call kept the loop from vectorising)."""
-    c0 = x[t] - ox
-    c1 = y[t] - oy
-    c2 = z[t] - oz
+def _orient_at(px, py, pz, ox, oy, oz, r0, r1, r2, w0, w1, w2, Mf, e2, t3, e3, tiny, o3):
+    """``(det, err)`` of the float point ``p`` against one facet (:func:`facet_scan`); the
+    maxima as selects (a ``max`` call kept the loop from vectorising)."""
+    c0 = px - ox
+    c1 = py - oy
+    c2 = pz - oz
     det = (c0 * r0 + c1 * r1) + c2 * r2
     a0, a1, a2 = abs(c0), abs(c1), abs(c2)
     perm = (a0 * w0 + a1 * w1) + a2 * w2
@@ -330,6 +330,13 @@ def _orient_filter(x, y, z, t, ox, oy, oz, r0, r1, r2, w0, w1, w2, Mf, e2, t3, e
     m = (m if m > a2 else a2) + e2
     mm = Mf if Mf > m else m
     return det, 1.01 * (o3 * perm + 6 * (t3 * mm * mm + t3 * e2 * mm + e3)) + tiny
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _orient_filter(x, y, z, t, ox, oy, oz, r0, r1, r2, w0, w1, w2, Mf, e2, t3, e3, tiny, o3):
+    """:func:`_orient_at` of row ``t``."""
+    return _orient_at(x[t], y[t], z[t], ox, oy, oz, r0, r1, r2, w0, w1, w2, Mf, e2, t3, e3,
+                      tiny, o3)
 
 
 @_jit
@@ -384,3 +391,96 @@ def facet_scan(x, y, z, tris, P0, cr, w, M, e2, tiny, o3, cap):
             if k > cap:
                 return -1, -1, has_neg, und_f[:0].copy(), und_t[:0].copy(), k
     return -1, -1, has_neg, und_f[:k].copy(), und_t[:k].copy(), k
+
+
+@numba.njit(inline="always", **_FLAGS)
+def _box_inside(lo, hi, b, ox, oy, oz, r0, r1, r2, w0, w1, w2, Mf, e2, t3, e3, tiny, o3):
+    """Is the orientation proved negative at all 8 corners of box ``b`` (``lo[b]``,
+    ``hi[b]``)?  Then it is negative on the whole box: it is affine in the point."""
+    for q in range(8):
+        px = hi[b, 0] if q & 1 else lo[b, 0]
+        py = hi[b, 1] if q & 2 else lo[b, 1]
+        pz = hi[b, 2] if q & 4 else lo[b, 2]
+        det, err = _orient_at(px, py, pz, ox, oy, oz, r0, r1, r2, w0, w1, w2, Mf, e2, t3, e3,
+                              tiny, o3)
+        if not det < -err:
+            return False
+    return True
+
+
+@_jit
+def facet_scan_tree(x, y, z, order, node_lo, node_hi, node_pts, node_kids, tris, P0, cr, w,
+                    M, e2, tiny, o3, cap, budget):
+    """:func:`facet_scan` over an octree of boxes: the points sorted so that every node
+    holds a contiguous range of them (``x, y, z`` in that order, ``order`` their original
+    rows); node ``q`` has the float box ``node_lo[q], node_hi[q]`` holding every exact point
+    in it, the points ``node_pts[q, 0] <= s < node_pts[q, 1]`` and the children
+    ``node_kids[q, 0] <= c < node_kids[q, 1]`` (none: a leaf).  Per facet, from the root: a
+    node whose 8 corners are proved inside (:func:`_box_inside`) holds only points
+    strictly inside; a leaf's points are tested one by one as in :func:`facet_scan`; any
+    other node's children are visited.  Returns :func:`facet_scan`'s tuple (rows original)
+    and the work done (corner and point tests); past ``budget`` the scan stops with
+    ``n_open = -1``."""
+    F = tris.shape[0]
+    has_neg = np.zeros(F, np.bool_)
+    und_f = np.empty(cap + 1, np.intp)
+    und_t = np.empty(cap + 1, np.intp)
+    stack = np.empty(node_lo.shape[0] + 1, np.intp)
+    k = 0
+    work = 0
+    t3 = 3 * e2
+    e3 = e2 * e2 * e2
+    for f in range(F):
+        ox, oy, oz = P0[f, 0], P0[f, 1], P0[f, 2]
+        r0, r1, r2 = cr[f, 0], cr[f, 1], cr[f, 2]
+        w0, w1, w2 = w[f, 0], w[f, 1], w[f, 2]
+        Mf = M[f] + e2
+        i0, i1, i2 = tris[f, 0], tris[f, 1], tris[f, 2]
+        neg = False
+        top = 1
+        stack[0] = 0
+        while top > 0:
+            top -= 1
+            q = stack[top]
+            work += 8
+            if _box_inside(node_lo, node_hi, q, ox, oy, oz, r0, r1, r2, w0, w1, w2, Mf, e2,
+                           t3, e3, tiny, o3):
+                neg = True
+                continue
+            if node_kids[q, 1] > node_kids[q, 0]:
+                for c in range(node_kids[q, 0], node_kids[q, 1]):
+                    stack[top] = c
+                    top += 1
+                continue
+            a, b = node_pts[q, 0], node_pts[q, 1]
+            work += b - a
+            n_neg = 0
+            for s in range(a, b):  # counting only: vectorises
+                det, err = _orient_filter(x, y, z, s, ox, oy, oz, r0, r1, r2, w0, w1, w2, Mf,
+                                          e2, t3, e3, tiny, o3)
+                n_neg += det < -err
+            if n_neg > 0:
+                neg = True
+            if n_neg == b - a:
+                continue  # every point of the leaf proved inside
+            for s in range(a, b):
+                det, err = _orient_filter(x, y, z, s, ox, oy, oz, r0, r1, r2, w0, w1, w2, Mf,
+                                          e2, t3, e3, tiny, o3)
+                t = order[s]
+                if det > err:
+                    return f, t, has_neg, und_f[:k].copy(), und_t[:k].copy(), k, work
+                if det < -err:
+                    neg = True
+                    continue
+                if t == i0 or t == i1 or t == i2:
+                    continue
+                if k <= cap:
+                    und_f[k] = f
+                    und_t[k] = t
+                k += 1
+                if k > cap:
+                    return -1, -1, has_neg, und_f[:0].copy(), und_t[:0].copy(), k, work
+        if work > budget:
+            return -1, -1, has_neg, und_f[:0].copy(), und_t[:0].copy(), -1, work
+        has_neg[f] = neg
+    return -1, -1, has_neg, und_f[:k].copy(), und_t[:k].copy(), k, work

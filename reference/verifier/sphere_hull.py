@@ -9,7 +9,12 @@ determinants ``det(p_j - p_i, p_k - p_i, x - p_i)``: a float filter with a prove
 bound (Shewchuk's orient3d bound plus the data's representation error and the rounding
 of an exact point to floats), rationals for what the filter leaves open.  For large
 inputs the filter runs in a compiled loop (:func:`reference.exact._kernels.facet_scan`)
-computing the same bound.
+computing the same bound, and for larger ones over an octree of boxes
+(:func:`reference.exact._kernels.facet_scan_tree`): the orientation is affine in the
+point, so a box whose 8 corners are proved strictly inside a facet's plane holds only
+points strictly inside it (each box holds every exact point of its node: the float
+extremes widened by the representation error), and only the points of the boxes near
+the plane are tested one by one.
 """
 
 from __future__ import annotations
@@ -23,15 +28,22 @@ from reference.exact.passes import JIT_MIN_ROWS, kernels
 from reference.exact.points import PointSet
 from reference.verifier.sphere_geometry import _cross, _dot, _sub3, centre_floats3
 
-#: most facet-point sign tests a hull check makes (``undecided`` beyond): about 2 s in the
-#: compiled loop (a hull of 60,000 facets over 30,000 points)
-MAX_HULL_WORK = 2_000_000_000
+#: most facet-point pairs a hull check takes on (``undecided`` beyond): 200,000 facets over
+#: 100,000 points is 2e10, which the octree scan does in about 3.5 s (the work it actually
+#: does has its own budget, :data:`MAX_TREE_WORK`)
+MAX_HULL_WORK = 100_000_000_000
 
 #: most signs the float filter may leave to rationals in one hull check
 MAX_HULL_EXACT = 100_000
 
 #: facet-point tests from which :func:`facet_scan` runs the compiled loop
 _JIT_WORK = 1 << 23
+
+#: facet-point tests from which it runs the compiled loop over an octree of boxes
+_TREE_WORK = 1 << 28
+
+#: most box-corner and point tests of the octree scan (seconds; ``undecided`` beyond)
+MAX_TREE_WORK = 4_000_000_000
 
 #: Shewchuk's orient3d errboundA, ``(7 + 56 u) u`` times the permanent
 _O3_ERR = (7.0 + 56.0 * U) * U
@@ -108,6 +120,59 @@ def _scan_numpy(v, tris, e2, cap, block: int = 1 << 20):
     return None, has_neg, cat(und_f), cat(und_t)
 
 
+def _tree(v, e, leaf: int = 16):
+    """The points in an octree for :func:`reference.exact._kernels.facet_scan_tree`:
+    ``(x, y, z, order, node_lo, node_hi, node_pts, node_kids)``.
+
+    The bounding box is cut into a ``2^L`` grid (``L`` so that a leaf of a surface holds
+    about 8 points), the points sorted by the Morton code of their cell, so that every
+    node of every level (a prefix of the code) holds a contiguous run of them; a node with
+    at most ``leaf`` points or at the last level has no children.  Which cell a point
+    falls in is a float heuristic; what the proof uses is each node's box: the least and
+    greatest float coordinates of its points (exact), widened outward by the
+    representation error ``e`` (the next float beyond ``lo - e``, ``hi + e``), so that it
+    holds every exact point of the node."""
+    n = v.shape[0]
+    L = int(min(10, max(1, round(np.log2(max(n / 8, 2.0)) / 2))))
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    span = np.where(hi > lo, hi - lo, 1.0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        ijk = np.floor((v - lo) / span * (1 << L))
+    ijk = np.clip(np.nan_to_num(ijk, nan=0.0), 0, (1 << L) - 1).astype(np.int64)
+    code = np.zeros(n, dtype=np.int64)
+    for bit in range(L):
+        for d in range(3):
+            code |= ((ijk[:, d] >> bit) & 1) << (3 * bit + 2 - d)
+    order = np.argsort(code, kind="stable").astype(np.intp)
+    cs, vs = code[order], v[order]
+    levels = []
+    for lev in range(L + 1):
+        pre = cs >> (3 * (L - lev))
+        start = np.concatenate([[0], np.flatnonzero(np.diff(pre)) + 1]).astype(np.intp)
+        levels.append((pre[start], start, np.append(start[1:], n).astype(np.intp)))
+    offs = np.cumsum([0] + [len(t[0]) for t in levels])
+    lo_all, hi_all, pts, kids = [], [], [], []
+    for lev, (pre, start, end) in enumerate(levels):
+        lo_all.append(np.minimum.reduceat(vs, start, axis=0))
+        hi_all.append(np.maximum.reduceat(vs, start, axis=0))
+        pts.append(np.column_stack([start, end]))
+        k = np.zeros((len(pre), 2), dtype=np.intp)
+        if lev < L:
+            up = levels[lev + 1][0] >> 3
+            k[:, 0] = np.searchsorted(up, pre, side="left") + offs[lev + 1]
+            k[:, 1] = np.searchsorted(up, pre, side="right") + offs[lev + 1]
+            small = (end - start) <= leaf
+            k[small] = 0
+        kids.append(k)
+    node_lo, node_hi = np.concatenate(lo_all), np.concatenate(hi_all)
+    if e > 0:
+        node_lo = np.nextafter(node_lo - e, -np.inf)
+        node_hi = np.nextafter(node_hi + e, np.inf)
+    x, y, z = (np.ascontiguousarray(vs[:, j]) for j in range(3))
+    return (x, y, z, order, np.ascontiguousarray(node_lo), np.ascontiguousarray(node_hi),
+            np.concatenate(pts), np.concatenate(kids))
+
+
 def facet_scan(ps: PointSet, tris: np.ndarray, cap: int = MAX_HULL_EXACT):
     """The signs of every point against every facet's plane, summarised: ``(outside,
     has_inside)`` with ``outside`` a pair ``(facet, point)`` proved strictly outside (or
@@ -137,9 +202,16 @@ def facet_scan(ps: PointSet, tris: np.ndarray, cap: int = MAX_HULL_EXACT):
     k = kernels(JIT_MIN_ROWS) if v.shape[0] * tris.shape[0] >= _JIT_WORK else None
     if k is not None and v.dtype == np.float64:
         P0, cr, w, M = _facet_rows(v, tris)
-        x, y, z = (np.ascontiguousarray(v[:, j]) for j in range(3))
-        of, ot, has_neg, und_f, und_t, n_open = k.facet_scan(
-            x, y, z, tris, P0, cr, w, M, e2, TINY, _O3_ERR, cap)
+        if v.shape[0] * tris.shape[0] >= _TREE_WORK:
+            g = _tree(v, ps.representation_error())
+            of, ot, has_neg, und_f, und_t, n_open, _ = k.facet_scan_tree(
+                *g, tris, P0, cr, w, M, e2, TINY, _O3_ERR, cap, MAX_TREE_WORK)
+            if n_open < 0:
+                return None
+        else:
+            x, y, z = (np.ascontiguousarray(v[:, j]) for j in range(3))
+            of, ot, has_neg, und_f, und_t, n_open = k.facet_scan(
+                x, y, z, tris, P0, cr, w, M, e2, TINY, _O3_ERR, cap)
         if of >= 0:
             return (int(of), int(ot)), has_neg
         if n_open > cap:
@@ -200,7 +272,8 @@ def hull_problem(ps: PointSet, tris: np.ndarray) -> str | None:
             return f"hull edge {i}-{j} is not shared by exactly two facets in opposite senses"
     got = facet_scan(ps, tris)
     if got is None:
-        return "too many points need exact arithmetic against the hull's facets"
+        return ("too many points need exact arithmetic against the hull's facets, or too "
+                "many tests (the octree scan's budget)")
     out, has_inside = got
     if out is not None:
         f, t = out

@@ -50,6 +50,10 @@ def _delaunay_start(q, eqs):
     x = np.full((len(t), 3), np.nan)
     x[ok] = np.linalg.solve(M[ok], rhs[ok][..., None])[..., 0]
     c = a + x
+    # a centre inside the hull is inside the bounding box (slivers' centres far outside
+    # are dropped before the test against every facet)
+    with np.errstate(invalid="ignore"):
+        ok &= np.all((c >= q.min(axis=0)) & (c <= q.max(axis=0)), axis=1)
     order = np.flatnonzero(ok)
     order = order[np.argsort(-(x[order] ** 2).sum(axis=1), kind="stable")]
     chunk = max(16, 4_000_000 // max(len(eqs), 1))
