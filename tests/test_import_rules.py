@@ -53,7 +53,7 @@ def trusted_files() -> list[Path]:
              "exact/_kernels.py", "verifier/cylinder_lp.py", "verifier/cone.py",
              "verifier/cone_cells.py", "verifier/cylinder_mi_lp.py",
              "verifier/cylinder_mi.py", "verifier/cone_lp.py", "verifier/cone_sharp.py",
-             "verifier/cylinder_mi_sharp.py"]
+             "verifier/cylinder_mi_sharp.py", "verifier/sphere_hull.py"]
     return [ROOT / p for p in order]
 
 

@@ -20,7 +20,8 @@ bounded) and each other: no scipy, no solver, nothing from :mod:`reference.solve
   :mod:`reference.verifier.cylinder_mi`: ``cylinder.MI`` (a bracket);
 * :mod:`reference.verifier.cone`: ``cone.MZ`` (a bracket on conicity);
 * :mod:`reference.verifier.sphere` (``sphere.MZ``, ``sphere.MC``, ``sphere.MI``), on the
-  exact kernels of :mod:`reference.verifier.sphere_geometry`.
+  exact kernels of :mod:`reference.verifier.sphere_geometry` and the hull check of
+  :mod:`reference.verifier.sphere_hull`.
 """
 
 from reference.verifier.certificate import (Certificate, Verdict, Verification, register_verifier,
