@@ -603,15 +603,30 @@ def test_mi_genuine_balls_certified_only_when_maximal(k, seed, optimum):
 
 
 def test_mi_on_many_hull_points_is_refused_not_exhausted():
-    # 40,000 points on a sphere are all on the hull (~80,000 facets): the hull check would
-    # exceed the verifier's facet-point budget (2e9 tests), so the solver refuses with the
+    # 240,000 points on a sphere are all on the hull (~480,000 facets): the hull check would
+    # exceed the verifier's budget (1e11 facet-point pairs), so the solver refuses with the
     # reason (it once tried to allocate a (tetrahedra x facets) matrix: 19 GiB at 20,000
-    # points; 8,000 points were refused before the compiled facet scan, tests/test_sphere_hull.py)
+    # points; 8,000 points were refused before the compiled facet scans of
+    # tests/test_sphere_hull.py)
     rng = np.random.default_rng(5)
-    d = rng.standard_normal((40_000, 3))
+    d = rng.standard_normal((240_000, 3))
     P = 10 * d / np.linalg.norm(d, axis=1)[:, None]
     with pytest.raises(InvalidInputError, match="facet-point tests"):
         reference.maximum_inscribed_sphere(P)
+
+
+def test_mi_on_points_exactly_on_one_sphere_is_undecided_in_seconds():
+    # 8,000 points on one sphere to rounding: every point is a contact of the centre's
+    # ball, far beyond the verifier's 40-point subsets (undecided, the honest answer), and
+    # the Delaunay start is skipped (qhull took 8.5 s on them; minutes at 40,000, where
+    # the subset cover once built an n x n distance matrix)
+    rng = np.random.default_rng(5)
+    d = rng.standard_normal((8000, 3))
+    P = 10 * d / np.linalg.norm(d, axis=1)[:, None]
+    res = reference.maximum_inscribed_sphere(P)
+    assert res.verdict.value == "undecided"
+    assert "4 to 40 distinct points" in res.verification.reason
+    assert res.radius == pytest.approx(10.0, rel=1e-12)
 
 
 # ----------------------------------------------------------------- one-pass extremes

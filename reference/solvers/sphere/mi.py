@@ -70,6 +70,8 @@ def _cover(v, tris, sub, r):
     (in order: a vertex added covers the later triangles it can; the triangles the first
     ``sub`` covers are found at once)."""
     sub = list(sub)
+    if len(sub) > MAX_MI_SUBSET:  # the verifier takes no more (and near would be n x s)
+        return sub
     r2 = r * r * (1 - 1e-9)
     T = np.asarray(tris, dtype=np.intp).reshape(-1, 3)
     near = ((v[:, None, :] - v[sub][None, :, :]) ** 2).sum(axis=2) <= r2 if len(T) else None
@@ -141,7 +143,11 @@ def maximum_inscribed_sphere(points, *, certify: bool = True) -> SphereResult:
             "points: the points do not surround their fitted centre (it is not strictly "
             "inside their convex hull, as for a cap); the maximum inscribed sphere is not "
             "defined by them")
-    tet = _delaunay_start(q, eqs)
+    # points on one sphere to within 1e-9 of its radius: every Delaunay circumsphere is
+    # that sphere, and qhull takes minutes on such data (8.5 s at 8,000 points); the MI
+    # centre is then the sphere's, and the algebraic centre the start
+    d = np.sqrt(((q - c0) ** 2).sum(axis=1))
+    tet = None if d.max() - d.min() <= 1e-9 * d.mean() else _delaunay_start(q, eqs)
     # the circumcentre of the start tetrahedron, exactly (only its four points are needed)
     C = None if tet is None else exact_candidate3([ps.exact(i) for i in tet],
                                                   [0, 1, 0, 2, 0, 3])
