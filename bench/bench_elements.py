@@ -72,18 +72,20 @@ def best_time(fn, repeat):
 
 
 def warm_up(element):
-    """One call of every method but the inscribed ones (seconds on 40,000 points, and they
-    use no compiled kernel) on 40,000 points, above the compiled kernels' threshold, so
-    that no timed call pays numba's import and cache load (about 0.6 s, once per process):
-    the seconds it took."""
+    """One call of every method but the inscribed ones (they take seconds on 40,000
+    points) on 40,000 points, above the compiled kernels' threshold, so that no timed call
+    pays numba's import and cache load (about 0.6 s, once per process): ``(seconds,
+    refused)``, the methods that refused the data (named in the output; the timed calls
+    report their refusals too)."""
     P = data(element, 40_000, seed=1)
     t0 = time.perf_counter()
+    refused = []
     for name in _METHODS[element][:3]:
         try:
             getattr(reference, name)(P)
         except reference.InvalidInputError:
-            pass
-    return time.perf_counter() - t0
+            refused.append(name)
+    return time.perf_counter() - t0, refused
 
 
 def main(argv=None):
@@ -101,8 +103,9 @@ def main(argv=None):
     sizes = [int(float(s)) for s in args.sizes.split(",")]
     print(f"clock={args.clock}; ratio = method time / one pass x*n0 + y*n1 + z*n2 (same run)")
     for element in args.only or list(_METHODS):
-        print(f"{element}: warm-up (imports, compiled kernels) {warm_up(element):.2f} s",
-              flush=True)
+        secs, refused = warm_up(element)
+        print(f"{element}: warm-up (imports, compiled kernels) {secs:.2f} s"
+              + (f"; refused: {', '.join(refused)}" if refused else ""), flush=True)
         for n in sizes:
             P = data(element, n)
             tb = baseline_seconds(P, 5 * args.repeat)
